@@ -1,0 +1,54 @@
+# Thin wrapper over CMake. `make run` and `make test` are the two commands of the README.
+JOBS   ?= $(shell nproc 2>/dev/null || echo 2)
+BUILD  ?= build/release
+TBUILD ?= build/test
+ABUILD ?= build/asan
+MODEL  ?= data/models/default.gpdm
+HOST   ?= 127.0.0.1
+PORT   ?= 8080
+
+.PHONY: all setup build run test asan format format-check tidy clean
+
+all: build
+
+setup:
+	@tools/setup.sh
+
+build: setup
+	@cmake -S . -B $(BUILD) -DCMAKE_BUILD_TYPE=Release >/dev/null
+	@cmake --build $(BUILD) -j $(JOBS)
+
+$(MODEL):
+	@$(BUILD)/stride train --out $(MODEL)
+
+# The main job: the server with the viewer on the default model (trained on first run).
+run: build
+	@$(MAKE) --no-print-directory $(MODEL)
+	@$(BUILD)/stride serve --host $(HOST) --port $(PORT) --model $(MODEL) --web web
+
+# All tests: warnings are errors here, as in CI.
+test:
+	@tools/setup.sh --test
+	@cmake -S . -B $(TBUILD) -DCMAKE_BUILD_TYPE=RelWithDebInfo -DSTRIDE_WERROR=ON >/dev/null
+	@cmake --build $(TBUILD) -j $(JOBS)
+	@cd $(TBUILD) && ctest --output-on-failure -j $(JOBS)
+
+# The unit tests under AddressSanitizer + UndefinedBehaviorSanitizer.
+asan:
+	@tools/setup.sh --test
+	@cmake -S . -B $(ABUILD) -DCMAKE_BUILD_TYPE=Debug -DSTRIDE_SANITIZE=address,undefined >/dev/null
+	@cmake --build $(ABUILD) -j $(JOBS)
+	@cd $(ABUILD) && ASAN_OPTIONS=detect_leaks=1:abort_on_error=1 \
+	  UBSAN_OPTIONS=print_stacktrace=1:halt_on_error=1 ctest --output-on-failure -j $(JOBS) -L unit
+
+format:
+	@git ls-files '*.c' '*.h' | xargs clang-format -i
+
+format-check:
+	@git ls-files '*.c' '*.h' | xargs clang-format --dry-run --Werror
+
+tidy: build
+	@git ls-files 'core/*.c' 'protocol/*.c' 'server/*.c' 'cli/*.c' | xargs clang-tidy -p $(BUILD) --quiet
+
+clean:
+	rm -rf build

@@ -1,0 +1,44 @@
+# Each tests/unit/test_<module>.c is one executable and one ctest test, found by glob:
+# adding a test file is all it takes.
+file(GLOB STRIDE_TEST_SUPPORT CONFIGURE_DEPENDS ${CMAKE_CURRENT_SOURCE_DIR}/support/*.c)
+add_library(stride_test_support STATIC ${STRIDE_TEST_SUPPORT})
+target_include_directories(stride_test_support PUBLIC ${CMAKE_CURRENT_SOURCE_DIR}
+                           ${CMAKE_CURRENT_SOURCE_DIR}/support)
+target_compile_definitions(stride_test_support PUBLIC
+  STRIDE_TEST_DATA="${PROJECT_SOURCE_DIR}/data"
+  STRIDE_TEST_FIXTURES="${CMAKE_CURRENT_SOURCE_DIR}/fixtures"
+  STRIDE_TEST_BIN="$<TARGET_FILE:stride>")
+target_link_libraries(stride_test_support PUBLIC stride_cli PRIVATE stride_warnings)
+
+file(GLOB STRIDE_UNIT_TESTS CONFIGURE_DEPENDS ${CMAKE_CURRENT_SOURCE_DIR}/unit/test_*.c)
+foreach(src ${STRIDE_UNIT_TESTS})
+  get_filename_component(name ${src} NAME_WE)
+  add_executable(${name} ${src})
+  target_link_libraries(${name} PRIVATE stride_test_support stride_warnings)
+  string(REPLACE "test_" "" short ${name})
+  add_test(NAME unit.${short} COMMAND ${name})
+  set_tests_properties(unit.${short} PROPERTIES TIMEOUT 600 LABELS unit
+                       ENVIRONMENT "OPENBLAS_NUM_THREADS=1")
+endforeach()
+
+# core/ is a pure library: no file, network, clock or console I/O.
+add_test(NAME lint.core_purity
+         COMMAND bash ${PROJECT_SOURCE_DIR}/tools/check_core_purity.sh ${PROJECT_SOURCE_DIR}/core)
+set_tests_properties(lint.core_purity PROPERTIES LABELS lint)
+
+# Shell-level tests (CLI behaviour, integration): tests/sh/*.sh, run with the built binary.
+file(GLOB STRIDE_SH_TESTS CONFIGURE_DEPENDS ${CMAKE_CURRENT_SOURCE_DIR}/sh/*.sh)
+foreach(src ${STRIDE_SH_TESTS})
+  get_filename_component(name ${src} NAME_WE)
+  add_test(NAME sh.${name} COMMAND bash ${src} $<TARGET_FILE:stride> ${PROJECT_SOURCE_DIR})
+  set_tests_properties(sh.${name} PROPERTIES TIMEOUT 900 LABELS integration RUN_SERIAL TRUE)
+endforeach()
+
+# Node-driven tests (server protocol, browser): tests/node/*.test.mjs, when node_modules exists.
+file(GLOB STRIDE_NODE_TESTS CONFIGURE_DEPENDS ${CMAKE_CURRENT_SOURCE_DIR}/node/*.test.mjs)
+foreach(src ${STRIDE_NODE_TESTS})
+  get_filename_component(name ${src} NAME_WE)
+  add_test(NAME node.${name} COMMAND node --test ${src})
+  set_tests_properties(node.${name} PROPERTIES TIMEOUT 900 LABELS integration RUN_SERIAL TRUE
+    ENVIRONMENT "STRIDE_BIN=$<TARGET_FILE:stride>;STRIDE_ROOT=${PROJECT_SOURCE_DIR}")
+endforeach()
