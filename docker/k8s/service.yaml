@@ -1,0 +1,10 @@
+apiVersion: v1
+kind: Service
+metadata:
+  name: stride
+  labels: {app: stride}
+spec:
+  type: ClusterIP
+  selector: {app: stride}
+  ports:
+    - {name: http, port: 80, targetPort: http}
