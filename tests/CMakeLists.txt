@@ -42,3 +42,11 @@ foreach(src ${STRIDE_NODE_TESTS})
   set_tests_properties(node.${name} PROPERTIES TIMEOUT 900 LABELS integration RUN_SERIAL TRUE
     ENVIRONMENT "STRIDE_BIN=$<TARGET_FILE:stride>;STRIDE_ROOT=${PROJECT_SOURCE_DIR}")
 endforeach()
+
+# libFuzzer targets (tests/fuzz/): opt-in, clang only.
+option(STRIDE_FUZZ "Build the libFuzzer targets in tests/fuzz (clang only)" OFF)
+if(STRIDE_FUZZ AND CMAKE_C_COMPILER_ID MATCHES "Clang")
+  add_subdirectory(fuzz)
+elseif(STRIDE_FUZZ)
+  message(WARNING "STRIDE_FUZZ needs clang; the fuzz targets are not built")
+endif()
