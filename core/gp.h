@@ -1,0 +1,83 @@
+/* gp.h - the two Gaussian-process kernels of the GPDM, their matrices, analytic gradients and
+ * GP prediction.
+ *
+ * Latent points are rows of a column-major n x q matrix x (x[i + k * ldx] is coordinate k of
+ * point i). All hyperparameters are precisions or inverse widths (research/gpdm.md §1.1):
+ *
+ *   pose map f:   k_Y(x, x') = exp(-gamma/2 |x - x'|^2) + delta(x, x') / beta
+ *   dynamics g:   k_X(x, x') = a_rbf exp(-gamma/2 |x - x'|^2) + a_lin x.x' + delta(x, x') / beta
+ *
+ * Matrix functions fill and read the lower triangle only (diagonal included). No function here
+ * allocates; callers own every buffer.
+ */
+#ifndef CORE_GP_H
+#define CORE_GP_H
+
+#include <stddef.h>
+
+#include "status.h"
+
+typedef struct gp_fy_hyp {
+    double gamma; /* RBF inverse width */
+    double beta;  /* noise precision */
+} gp_fy_hyp;
+
+typedef struct gp_fx_hyp {
+    double a_rbf; /* RBF amplitude */
+    double gamma; /* RBF inverse width */
+    double a_lin; /* linear coefficient */
+    double beta;  /* noise precision */
+} gp_fx_hyp;
+
+/* r(i, j) = |x_i - x_j|^2 for i >= j. */
+void gp_sqdist_lower(const double *x, size_t ldx, size_t n, size_t q, double *r, size_t ldr);
+
+/* e(i, j) = amp * exp(-gamma/2 r(i, j)) for i >= j (e may alias r). */
+void gp_rbf_lower(const double *r, size_t ldr, size_t n, double gamma, double amp, double *e,
+                  size_t lde);
+
+/* Kernel matrices, lower triangle, from the RBF part e (amplitude included) built above:
+ *   K_Y = e + I / beta
+ *   K_X = e + a_lin x x^T + I / beta                                                    */
+void gp_fy_matrix(const double *e, size_t lde, size_t n, const gp_fy_hyp *h, double *k, size_t ldk);
+void gp_fx_matrix(const double *e, size_t lde, const double *x, size_t ldx, size_t n, size_t q,
+                  const gp_fx_hyp *h, double *k, size_t ldk);
+
+/* Sums over all i, j (both triangles) that the hyperparameter gradients need, for a symmetric
+ * G = dL/dK given by its lower triangle:
+ *   sum_b   = sum G o e              (d/d ln amplitude of the RBF part)
+ *   sum_ger = sum G o e o R          (d/d gamma = -sum_ger / 2)
+ *   trace_g = tr G                   (d/d beta = -trace_g / beta^2)
+ *   sum_gxx = sum G o (x x^T)        (d/d a_lin; computed only when want_lin)  */
+typedef struct gp_grad_sums {
+    double sum_b, sum_ger, trace_g, sum_gxx;
+} gp_grad_sums;
+
+/* The RBF part of dL/dx for points x (n x q), plus the sums above.
+ * On entry gb holds the lower triangle of G; on return it holds B = G o e (lower triangle,
+ * zero diagonal), the matrix that gives the latent gradient
+ *   dL/dx |_rbf = 2 gamma (B x - diag(B 1) x),
+ * which is added into gx (n x q, leading dimension ldgx). rowsum is n doubles of scratch. */
+st_status gp_rbf_grad(double *gb, size_t ldg, const double *e, size_t lde, const double *r,
+                      size_t ldr, const double *x, size_t ldx, size_t n, size_t q, double gamma,
+                      int want_lin, double *rowsum, double *gx, size_t ldgx, gp_grad_sums *sums);
+
+/* Kernel vector of one query point xs (q entries) against n points x:
+ *   k_i = amp exp(-gamma/2 |xs - x_i|^2) + a_lin xs.x_i    (a_lin = 0 for k_Y).   */
+void gp_kvec(const double *xs, const double *x, size_t ldx, size_t n, size_t q, double gamma,
+             double amp, double a_lin, double *k);
+
+/* Derivative of that vector with respect to xs: dk (n x q, column-major, ld n) with
+ *   dk_ik = -gamma (xs_k - x_ik) * rbf_i + a_lin x_ik,  rbf_i = amp exp(-gamma/2 |xs - x_i|^2). */
+void gp_kvec_grad(const double *xs, const double *x, size_t ldx, size_t n, size_t q, double gamma,
+                  double amp, double a_lin, double *dk);
+
+/* Predictive mean: out (dout) = P^T k, P is n x dout (leading dimension ldp). */
+st_status gp_mean(const double *p, size_t ldp, size_t n, size_t dout, const double *k, double *out);
+
+/* Predictive variance kss - k^T K^-1 k from the lower Cholesky factor of K; v is n doubles
+ * of scratch (gets L^-1 k). */
+st_status gp_var(const double *l, size_t ldl, size_t n, const double *k, double kss, double *v,
+                 double *out);
+
+#endif

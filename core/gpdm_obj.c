@@ -1,0 +1,691 @@
+/* gpdm_obj.c - GPDM negative log posterior and gradient (see gpdm_obj.h).
+ *
+ * Each evaluation has two independent halves, one per kernel: the pose half (K_Y, n x n) and
+ * the dynamics half (K_X, m x m). Each half owns its buffers and writes its own partial
+ * gradient, so the halves can run on two threads and the sum is formed afterwards in a fixed
+ * order: results are bit-identical whether or not they overlapped.
+ *
+ * Cache: a half keeps its state for the last p it saw. FACTORED means its buffer k holds the
+ * Cholesky factor; INVERTED means k holds K^-1 (lower triangle) and z holds K^-1 * targets.
+ * The value needs FACTORED or better; the gradient needs INVERTED.
+ */
+#include "gpdm_obj.h"
+
+#include <math.h>
+#include <stdint.h>
+#include <stdlib.h>
+#include <string.h>
+
+#include "mat.h"
+
+/* 2 pi, spelled out: M_PI is not in strict C11. */
+static const double GPDM__TWO_PI = 6.283185307179586476925286766559;
+
+enum { SIDE_NONE = 0, SIDE_FACTORED = 1, SIDE_INVERTED = 2 };
+
+typedef struct gpdm__half {
+    size_t n;    /* points: n (pose half) or m (dynamics half) */
+    size_t ntgt; /* target columns: d or q */
+    double *r;   /* n x n lower: squared distances */
+    double *e;   /* n x n lower: RBF part, amplitude included */
+    double *k;   /* n x n lower: K, then L, then K^-1 */
+    double *t;   /* n x n lower: A A^T, then G, then G o e */
+    double *xin; /* n x q: kernel inputs (dynamics half: gathered X_in) */
+    double *tgt; /* n x ntgt: dynamics half only: gathered X_out */
+    double *z;   /* n x ntgt: L^-1 targets, then K^-1 targets */
+    double *zw;  /* n x ntgt: pose half: K^-1 Y W */
+    double *gin; /* n x q: dL/d(inputs) from this half's kernel */
+    double *rowsum;
+    double *quad; /* ntgt: target_k^T K^-1 target_k */
+    int state, have_quad;
+    double logdet, jitter;
+    gp_grad_sums sums;
+    gpdm_time_stats ts;
+    st_status status;
+} gpdm__half;
+
+struct gpdm_obj {
+    size_t n, d, q, m, nseg, np;
+    const double *y;
+    size_t ldy;
+    size_t *starts; /* nseg */
+    size_t *tin;    /* m: dynamics pair inputs t (targets t+1) */
+    double lambda, kappa2;
+    double *w;
+    double *key; /* p of the cached state */
+    int key_valid;
+    double *x; /* n x q, unpacked from key */
+    gpdm_hyp hyp;
+    int clamped[GPDM_NHYP];
+    gpdm__half hy, hx;
+    double *gx_y, *gx_x; /* n x q partial latent gradients of the two halves */
+    gpdm_exec exec;
+    int have_exec;
+    gpdm_clock_fn now_fn;
+    void *clock_ctx;
+    /* what the current evaluation asks of the halves */
+    int want_f, want_g;
+};
+
+static double gpdm__now(const gpdm_obj *o)
+{
+    return o->now_fn ? o->now_fn(o->clock_ctx) : 0.0;
+}
+
+static void gpdm__half_free(gpdm__half *h)
+{
+    free(h->r);
+    free(h->e);
+    free(h->k);
+    free(h->t);
+    free(h->xin);
+    free(h->tgt);
+    free(h->z);
+    free(h->zw);
+    free(h->gin);
+    free(h->rowsum);
+    free(h->quad);
+    memset(h, 0, sizeof *h);
+}
+
+static double *gpdm__alloc(size_t a, size_t b)
+{
+    if (a != 0 && b > SIZE_MAX / sizeof(double) / a)
+        return NULL;
+    size_t count = a * b;
+    return calloc(count ? count : 1, sizeof(double));
+}
+
+static int gpdm__half_alloc(gpdm__half *h, size_t n, size_t q, size_t ntgt, int own_tgt)
+{
+    h->n = n;
+    h->ntgt = ntgt;
+    h->r = gpdm__alloc(n, n);
+    h->e = gpdm__alloc(n, n);
+    h->k = gpdm__alloc(n, n);
+    h->t = gpdm__alloc(n, n);
+    h->xin = gpdm__alloc(n, q);
+    h->tgt = own_tgt ? gpdm__alloc(n, ntgt) : NULL;
+    h->z = gpdm__alloc(n, ntgt);
+    h->zw = gpdm__alloc(n, ntgt);
+    h->gin = gpdm__alloc(n, q);
+    h->rowsum = gpdm__alloc(n, 1);
+    h->quad = gpdm__alloc(ntgt, 1);
+    return h->r && h->e && h->k && h->t && h->xin && (h->tgt || !own_tgt) && h->z && h->zw &&
+           h->gin && h->rowsum && h->quad;
+}
+
+void gpdm_obj_destroy(gpdm_obj *o)
+{
+    if (!o)
+        return;
+    gpdm__half_free(&o->hy);
+    gpdm__half_free(&o->hx);
+    free(o->starts);
+    free(o->tin);
+    free(o->w);
+    free(o->key);
+    free(o->x);
+    free(o->gx_y);
+    free(o->gx_x);
+    free(o);
+}
+
+st_status gpdm_obj_create(const gpdm_data *data, size_t q, double lambda, double kappa2,
+                          gpdm_obj **out, st_error *err)
+{
+    *out = NULL;
+    if (!data || !data->y || !data->starts)
+        return st_fail(err, ST_EINVAL, 0, "gpdm: missing data");
+    size_t n = data->n, d = data->d, nseg = data->nseg;
+    if (q < 1 || d < 1 || n < 3)
+        return st_fail(err, ST_EINVAL, 0,
+                       "gpdm: need at least 3 frames, 1 dimension (n=%zu d=%zu q=%zu)", n, d, q);
+    if (data->ldy < n)
+        return st_fail(err, ST_EINVAL, 0, "gpdm: leading dimension %zu < %zu frames", data->ldy, n);
+    if (nseg < 1 || data->starts[0] != 0)
+        return st_fail(err, ST_EINVAL, 0, "gpdm: the first clip must start at frame 0");
+    for (size_t s = 1; s < nseg; s++) {
+        if (data->starts[s] <= data->starts[s - 1] || data->starts[s] >= n)
+            return st_fail(err, ST_EINVAL, 0,
+                           "gpdm: clip start %zu (frame %zu) is not after the previous one and "
+                           "before frame %zu",
+                           s, data->starts[s], n);
+    }
+    if (n - nseg < 2)
+        return st_fail(err, ST_EINVAL, 0, "gpdm: fewer than 2 dynamics pairs");
+    for (size_t k = 0; k < d; k++) {
+        for (size_t i = 0; i < n; i++) {
+            if (!isfinite(data->y[i + k * data->ldy]))
+                return st_fail(err, ST_EINVAL, 0,
+                               "gpdm: pose value (frame %zu, dim %zu) is not finite", i, k);
+        }
+    }
+
+    gpdm_obj *o = calloc(1, sizeof *o);
+    if (!o)
+        return st_fail(err, ST_ENOMEM, 0, "gpdm: out of memory");
+    o->n = n;
+    o->d = d;
+    o->q = q;
+    o->nseg = nseg;
+    o->m = n - nseg;
+    o->np = n * q + GPDM_NHYP;
+    o->y = data->y;
+    o->ldy = data->ldy;
+    o->lambda = lambda > 0.0 ? lambda : (double)d / (double)q;
+    o->kappa2 = kappa2 > 0.0 ? kappa2 : 1e6;
+    o->starts = malloc(nseg * sizeof *o->starts);
+    o->tin = malloc(o->m * sizeof *o->tin);
+    o->w = gpdm__alloc(d, 1);
+    o->key = gpdm__alloc(o->np, 1);
+    o->x = gpdm__alloc(n, q);
+    o->gx_y = gpdm__alloc(n, q);
+    o->gx_x = gpdm__alloc(n, q);
+    int ok = o->starts && o->tin && o->w && o->key && o->x && o->gx_y && o->gx_x &&
+             gpdm__half_alloc(&o->hy, n, q, d, 0) && gpdm__half_alloc(&o->hx, o->m, q, q, 1);
+    if (!ok) {
+        gpdm_obj_destroy(o);
+        return st_fail(err, ST_ENOMEM, 0, "gpdm: out of memory for n=%zu", n);
+    }
+    memcpy(o->starts, data->starts, nseg * sizeof *o->starts);
+    size_t mm = 0, s = 1;
+    for (size_t t = 0; t + 1 < n; t++) {
+        if (s < nseg && o->starts[s] == t + 1) {
+            s++;
+            continue;
+        }
+        o->tin[mm++] = t;
+    }
+    for (size_t k = 0; k < d; k++)
+        o->w[k] = 1.0;
+    *out = o;
+    return ST_OK;
+}
+
+void gpdm_obj_set_exec(gpdm_obj *o, const gpdm_exec *ex)
+{
+    o->have_exec = ex != NULL && ex->run2 != NULL;
+    if (o->have_exec)
+        o->exec = *ex;
+}
+
+void gpdm_obj_set_clock(gpdm_obj *o, gpdm_clock_fn now_fn, void *ctx)
+{
+    o->now_fn = now_fn;
+    o->clock_ctx = ctx;
+}
+
+void gpdm_obj_get_stats(const gpdm_obj *o, gpdm_time_stats *out)
+{
+    const gpdm_time_stats *a = &o->hy.ts, *b = &o->hx.ts;
+    out->kernel = a->kernel + b->kernel;
+    out->chol = a->chol + b->chol;
+    out->inverse = a->inverse + b->inverse;
+    out->blas = a->blas + b->blas;
+    out->other = a->other + b->other;
+    out->evals_f = a->evals_f + b->evals_f;
+    out->evals_g = a->evals_g + b->evals_g;
+}
+
+void gpdm_obj_reset_stats(gpdm_obj *o)
+{
+    memset(&o->hy.ts, 0, sizeof o->hy.ts);
+    memset(&o->hx.ts, 0, sizeof o->hx.ts);
+}
+
+size_t gpdm_obj_nparams(const gpdm_obj *o)
+{
+    return o->np;
+}
+
+size_t gpdm_obj_npairs(const gpdm_obj *o)
+{
+    return o->m;
+}
+
+double gpdm_obj_lambda(const gpdm_obj *o)
+{
+    return o->lambda;
+}
+
+void gpdm_obj_pack(const gpdm_obj *o, const double *x, const gpdm_hyp *h, double *p)
+{
+    size_t nq = o->n * o->q;
+    memcpy(p, x, nq * sizeof *p);
+    p[nq + 0] = log(h->fy.gamma);
+    p[nq + 1] = log(h->fy.beta);
+    p[nq + 2] = log(h->fx.a_rbf);
+    p[nq + 3] = log(h->fx.gamma);
+    p[nq + 4] = log(h->fx.a_lin);
+    p[nq + 5] = log(h->fx.beta);
+}
+
+/* theta = exp(p) clamped; *clamped set when p lies strictly beyond a bound. */
+static double gpdm__theta(double p, int *clamped)
+{
+    double lo = log(GPDM_THETA_MIN), hi = log(GPDM_THETA_MAX);
+    *clamped = 0;
+    if (p > hi) {
+        *clamped = 1;
+        return GPDM_THETA_MAX;
+    }
+    if (p < lo) {
+        *clamped = 1;
+        return GPDM_THETA_MIN;
+    }
+    return exp(p);
+}
+
+static void gpdm__unpack_hyp(const gpdm_obj *o, const double *p, gpdm_hyp *h, int *clamped)
+{
+    const double *ph = p + o->n * o->q;
+    h->fy.gamma = gpdm__theta(ph[0], &clamped[0]);
+    h->fy.beta = gpdm__theta(ph[1], &clamped[1]);
+    h->fx.a_rbf = gpdm__theta(ph[2], &clamped[2]);
+    h->fx.gamma = gpdm__theta(ph[3], &clamped[3]);
+    h->fx.a_lin = gpdm__theta(ph[4], &clamped[4]);
+    h->fx.beta = gpdm__theta(ph[5], &clamped[5]);
+}
+
+void gpdm_obj_unpack(const gpdm_obj *o, const double *p, double *x, gpdm_hyp *h)
+{
+    if (x)
+        memcpy(x, p, o->n * o->q * sizeof *x);
+    if (h) {
+        int clamped[GPDM_NHYP];
+        gpdm__unpack_hyp(o, p, h, clamped);
+    }
+}
+
+int gpdm_obj_clamp(const gpdm_obj *o, double *p)
+{
+    double lo = log(GPDM_THETA_MIN), hi = log(GPDM_THETA_MAX);
+    int moved = 0;
+    for (size_t i = o->n * o->q; i < o->np; i++) {
+        if (p[i] > hi) {
+            p[i] = hi;
+            moved++;
+        } else if (p[i] < lo) {
+            p[i] = lo;
+            moved++;
+        }
+    }
+    return moved;
+}
+
+st_status gpdm_obj_set_w(gpdm_obj *o, const double *w)
+{
+    for (size_t k = 0; k < o->d; k++) {
+        if (!isfinite(w[k]) || !(w[k] > 0.0))
+            return ST_EINVAL;
+    }
+    memcpy(o->w, w, o->d * sizeof *w);
+    return ST_OK;
+}
+
+const double *gpdm_obj_w(const gpdm_obj *o)
+{
+    return o->w;
+}
+
+void gpdm_obj_jitter(const gpdm_obj *o, double *jitter_y, double *jitter_x)
+{
+    if (jitter_y)
+        *jitter_y = o->hy.jitter;
+    if (jitter_x)
+        *jitter_x = o->hx.jitter;
+}
+
+void gpdm_obj_invalidate(gpdm_obj *o)
+{
+    o->key_valid = 0;
+    o->hy.state = o->hx.state = SIDE_NONE;
+    o->hy.have_quad = o->hx.have_quad = 0;
+}
+
+/* ---- the two halves ------------------------------------------------------------------- */
+
+typedef struct gpdm__fill_ctx {
+    const gpdm__half *h;
+    const gpdm_obj *o;
+    int dyn;
+} gpdm__fill_ctx;
+
+static void gpdm__fill(void *ctx, double *a, size_t lda)
+{
+    const gpdm__fill_ctx *c = ctx;
+    if (c->dyn)
+        gp_fx_matrix(c->h->e, c->h->n, c->h->xin, c->h->n, c->h->n, c->o->q, &c->o->hyp.fx, a, lda);
+    else
+        gp_fy_matrix(c->h->e, c->h->n, c->h->n, &c->o->hyp.fy, a, lda);
+}
+
+/* Distances, RBF part and Cholesky factor of this half's kernel at the current point. */
+static st_status gpdm__factor(gpdm_obj *o, gpdm__half *h, int dyn)
+{
+    size_t n = h->n, q = o->q;
+    double t0 = gpdm__now(o);
+    if (dyn) {
+        for (size_t c = 0; c < q; c++) {
+            const double *xc = o->x + c * o->n;
+            double *ic = h->xin + c * n, *oc = h->tgt + c * n;
+            for (size_t a = 0; a < n; a++) {
+                ic[a] = xc[o->tin[a]];
+                oc[a] = xc[o->tin[a] + 1];
+            }
+        }
+    } else {
+        memcpy(h->xin, o->x, n * q * sizeof *h->xin);
+    }
+    gp_sqdist_lower(h->xin, n, n, q, h->r, n);
+    if (dyn)
+        gp_rbf_lower(h->r, n, n, o->hyp.fx.gamma, o->hyp.fx.a_rbf, h->e, n);
+    else
+        gp_rbf_lower(h->r, n, n, o->hyp.fy.gamma, 1.0, h->e, n);
+    double t1 = gpdm__now(o);
+    h->ts.kernel += t1 - t0;
+    gpdm__fill_ctx fc = {h, o, dyn};
+    st_status st = mat_chol_jitter(h->k, n, n, gpdm__fill, &fc, &h->jitter);
+    h->ts.chol += gpdm__now(o) - t1;
+    h->ts.evals_f++;
+    if (st != ST_OK)
+        return st;
+    h->logdet = mat_chol_logdet(h->k, n, n);
+    if (!isfinite(h->logdet))
+        return ST_ENUMERIC;
+    h->state = SIDE_FACTORED;
+    h->have_quad = 0;
+    return ST_OK;
+}
+
+static const double *gpdm__targets(const gpdm_obj *o, const gpdm__half *h, size_t *ld)
+{
+    if (h->tgt) {
+        *ld = h->n;
+        return h->tgt;
+    }
+    *ld = o->ldy;
+    return o->y;
+}
+
+/* quad_k = target_k^T K^-1 target_k, from L^-1 targets (FACTORED) or K^-1 targets (INVERTED). */
+static st_status gpdm__quad(gpdm_obj *o, gpdm__half *h)
+{
+    size_t n = h->n, ld;
+    const double *tg = gpdm__targets(o, h, &ld);
+    if (h->state == SIDE_INVERTED) {
+        for (size_t k = 0; k < h->ntgt; k++) {
+            double s = 0.0;
+            for (size_t i = 0; i < n; i++)
+                s += tg[i + k * ld] * h->z[i + k * n];
+            h->quad[k] = s;
+        }
+    } else {
+        double t0 = gpdm__now(o);
+        for (size_t k = 0; k < h->ntgt; k++)
+            memcpy(h->z + k * n, tg + k * ld, n * sizeof *h->z);
+        st_status st = mat_trsm_lower(h->k, n, n, h->z, h->ntgt, n);
+        h->ts.blas += gpdm__now(o) - t0;
+        if (st != ST_OK)
+            return st;
+        for (size_t k = 0; k < h->ntgt; k++) {
+            double s = 0.0;
+            for (size_t i = 0; i < n; i++)
+                s += h->z[i + k * n] * h->z[i + k * n];
+            h->quad[k] = s;
+        }
+    }
+    h->have_quad = 1;
+    return ST_OK;
+}
+
+/* K^-1 in h->k and z = K^-1 targets. */
+static st_status gpdm__invert(gpdm_obj *o, gpdm__half *h)
+{
+    size_t n = h->n, ld;
+    double t0 = gpdm__now(o);
+    st_status st = mat_chol_inverse(h->k, n, n, 0);
+    double t1 = gpdm__now(o);
+    h->ts.inverse += t1 - t0;
+    h->ts.evals_g++;
+    if (st != ST_OK)
+        return st;
+    h->state = SIDE_INVERTED;
+    const double *tg = gpdm__targets(o, h, &ld);
+    st = mat_symm(n, h->ntgt, 1.0, h->k, n, tg, ld, 0.0, h->z, n);
+    h->ts.blas += gpdm__now(o) - t1;
+    return st;
+}
+
+/* G = c1 K^-1 - c2 A A^T into h->t (lower), where A is n x ncol. */
+static st_status gpdm__form_g(gpdm_obj *o, gpdm__half *h, const double *a, size_t ncol, double c1,
+                              double c2)
+{
+    size_t n = h->n;
+    double t0 = gpdm__now(o);
+    st_status st = mat_syrk(n, ncol, 1.0, a, n, 0.0, h->t, n);
+    double t1 = gpdm__now(o);
+    h->ts.blas += t1 - t0;
+    if (st != ST_OK)
+        return st;
+    for (size_t j = 0; j < n; j++) {
+        double *tc = h->t + j * n;
+        const double *kc = h->k + j * n;
+        for (size_t i = j; i < n; i++)
+            tc[i] = c1 * kc[i] - c2 * tc[i];
+    }
+    h->ts.other += gpdm__now(o) - t1;
+    return ST_OK;
+}
+
+static st_status gpdm__half_run(gpdm_obj *o, gpdm__half *h, int dyn)
+{
+    st_status st;
+    if (h->state == SIDE_NONE && (st = gpdm__factor(o, h, dyn)) != ST_OK)
+        return st;
+    if (o->want_f && !h->have_quad && h->state == SIDE_FACTORED && (st = gpdm__quad(o, h)) != ST_OK)
+        return st;
+    if (o->want_g && h->state != SIDE_INVERTED && (st = gpdm__invert(o, h)) != ST_OK)
+        return st;
+    if ((o->want_f || o->want_g) && !h->have_quad && (st = gpdm__quad(o, h)) != ST_OK)
+        return st;
+    if (!o->want_g)
+        return ST_OK;
+
+    size_t n = h->n, q = o->q;
+    if (!dyn) {
+        /* G_Y = 1/2 (d K^-1 - A A^T), A = K^-1 Y W */
+        for (size_t k = 0; k < o->d; k++) {
+            double wk = o->w[k];
+            for (size_t i = 0; i < n; i++)
+                h->zw[i + k * n] = h->z[i + k * n] * wk;
+        }
+        if ((st = gpdm__form_g(o, h, h->zw, o->d, 0.5 * (double)o->d, 0.5)) != ST_OK)
+            return st;
+    } else {
+        /* G_X = lambda/2 (q K^-1 - A A^T), A = K^-1 X_out */
+        double lam = o->lambda;
+        if ((st = gpdm__form_g(o, h, h->z, q, 0.5 * lam * (double)q, 0.5 * lam)) != ST_OK)
+            return st;
+    }
+    double t0 = gpdm__now(o);
+    memset(h->gin, 0, n * q * sizeof *h->gin);
+    if (dyn) {
+        /* linear kernel: dL/dX_in += 2 a_lin G X_in (before G is turned into G o e) */
+        st = mat_symm(n, q, 2.0 * o->hyp.fx.a_lin, h->t, n, h->xin, n, 0.0, h->gin, n);
+        if (st != ST_OK)
+            return st;
+    }
+    double gamma = dyn ? o->hyp.fx.gamma : o->hyp.fy.gamma;
+    st = gp_rbf_grad(h->t, n, h->e, n, h->r, n, h->xin, n, n, q, gamma, dyn, h->rowsum, h->gin, n,
+                     &h->sums);
+    if (st != ST_OK)
+        return st;
+
+    /* Scatter into the n x q latent gradient of this half. */
+    double *gx = dyn ? o->gx_x : o->gx_y;
+    if (!dyn) {
+        memcpy(gx, h->gin, n * q * sizeof *gx);
+    } else {
+        size_t nn = o->n;
+        memset(gx, 0, nn * q * sizeof *gx);
+        double lam = o->lambda;
+        for (size_t c = 0; c < q; c++) {
+            double *gc = gx + c * nn;
+            const double *ic = h->gin + c * n, *ac = h->z + c * n;
+            for (size_t a = 0; a < n; a++) {
+                gc[o->tin[a]] += ic[a];
+                gc[o->tin[a] + 1] += lam * ac[a];
+            }
+            const double *xc = o->x + c * nn;
+            for (size_t s = 0; s < o->nseg; s++)
+                gc[o->starts[s]] += lam * xc[o->starts[s]];
+        }
+    }
+    h->ts.other += gpdm__now(o) - t0;
+    return ST_OK;
+}
+
+static void gpdm__job_y(void *arg)
+{
+    gpdm_obj *o = arg;
+    o->hy.status = gpdm__half_run(o, &o->hy, 0);
+}
+
+static void gpdm__job_x(void *arg)
+{
+    gpdm_obj *o = arg;
+    o->hx.status = gpdm__half_run(o, &o->hx, 1);
+}
+
+/* Brings both halves to what want_f / want_g need at p. */
+static st_status gpdm__prepare(gpdm_obj *o, const double *p, int want_f, int want_g)
+{
+    if (!o->key_valid || memcmp(p, o->key, o->np * sizeof *p) != 0) {
+        for (size_t i = 0; i < o->np; i++) {
+            if (!isfinite(p[i])) {
+                o->key_valid = 0;
+                return ST_ENUMERIC;
+            }
+        }
+        memcpy(o->key, p, o->np * sizeof *p);
+        memcpy(o->x, p, o->n * o->q * sizeof *p);
+        gpdm__unpack_hyp(o, p, &o->hyp, o->clamped);
+        o->key_valid = 1;
+        o->hy.state = o->hx.state = SIDE_NONE;
+        o->hy.have_quad = o->hx.have_quad = 0;
+    }
+    o->want_f = want_f;
+    o->want_g = want_g;
+    if (o->have_exec)
+        o->exec.run2(o->exec.ctx, gpdm__job_y, o, gpdm__job_x, o);
+    else {
+        gpdm__job_y(o);
+        gpdm__job_x(o);
+    }
+    st_status st = o->hy.status != ST_OK ? o->hy.status : o->hx.status;
+    if (st != ST_OK) {
+        /* A failed half leaves no usable state. */
+        gpdm_obj_invalidate(o);
+    }
+    return st;
+}
+
+static void gpdm__terms(const gpdm_obj *o, gpdm_terms *tm)
+{
+    const double ln2pi = log(GPDM__TWO_PI);
+    double n = (double)o->n, d = (double)o->d, q = (double)o->q, m = (double)o->m;
+    double quad_y = 0.0, sum_lnw = 0.0, sum_w2 = 0.0;
+    for (size_t k = 0; k < o->d; k++) {
+        double wk = o->w[k];
+        quad_y += wk * wk * o->hy.quad[k];
+        sum_lnw += log(wk);
+        sum_w2 += wk * wk;
+    }
+    tm->ly = 0.5 * d * o->hy.logdet + 0.5 * quad_y - n * sum_lnw + 0.5 * n * d * ln2pi;
+    double quad_x = 0.0, start2 = 0.0;
+    for (size_t c = 0; c < o->q; c++) {
+        quad_x += o->hx.quad[c];
+        for (size_t s = 0; s < o->nseg; s++) {
+            double v = o->x[o->starts[s] + c * o->n];
+            start2 += v * v;
+        }
+    }
+    tm->lx = 0.5 * q * o->hx.logdet + 0.5 * quad_x + 0.5 * m * q * ln2pi + 0.5 * start2 +
+             0.5 * (double)o->nseg * q * ln2pi;
+    const gpdm_hyp *h = &o->hyp;
+    tm->lpri = log(h->fy.gamma) + log(h->fy.beta) + log(h->fx.a_rbf) + log(h->fx.gamma) +
+               log(h->fx.a_lin) + log(h->fx.beta) + sum_w2 / (2.0 * o->kappa2) - d * log(2.0) +
+               0.5 * d * log(GPDM__TWO_PI * o->kappa2);
+}
+
+st_status gpdm_obj_eval(gpdm_obj *o, const double *p, double *f, double *g, gpdm_terms *terms)
+{
+    int want_f = f != NULL || terms != NULL;
+    st_status st = gpdm__prepare(o, p, want_f, g != NULL);
+    if (st != ST_OK)
+        return st;
+    if (want_f) {
+        gpdm_terms tm;
+        gpdm__terms(o, &tm);
+        double val = tm.ly + o->lambda * tm.lx + tm.lpri;
+        if (!isfinite(val))
+            return ST_ENUMERIC;
+        if (f)
+            *f = val;
+        if (terms)
+            *terms = tm;
+    }
+    if (g) {
+        size_t nq = o->n * o->q;
+        for (size_t i = 0; i < nq; i++)
+            g[i] = o->gx_y[i] + o->gx_x[i];
+        const gp_grad_sums *sy = &o->hy.sums, *sx = &o->hx.sums;
+        const gpdm_hyp *h = &o->hyp;
+        double *gh = g + nq;
+        gh[0] = -0.5 * h->fy.gamma * sy->sum_ger + 1.0;
+        gh[1] = -sy->trace_g / h->fy.beta + 1.0;
+        gh[2] = sx->sum_b + 1.0;
+        gh[3] = -0.5 * h->fx.gamma * sx->sum_ger + 1.0;
+        gh[4] = h->fx.a_lin * sx->sum_gxx + 1.0;
+        gh[5] = -sx->trace_g / h->fx.beta + 1.0;
+        for (int k = 0; k < GPDM_NHYP; k++) {
+            if (o->clamped[k])
+                gh[k] = 0.0;
+        }
+        for (size_t i = 0; i < o->np; i++) {
+            if (!isfinite(g[i]))
+                return ST_ENUMERIC;
+        }
+    }
+    return ST_OK;
+}
+
+st_status gpdm_obj_grad_w(gpdm_obj *o, const double *p, double *gw)
+{
+    st_status st = gpdm__prepare(o, p, 1, 0);
+    if (st != ST_OK)
+        return st;
+    double n = (double)o->n;
+    for (size_t k = 0; k < o->d; k++) {
+        double wk = o->w[k];
+        gw[k] = wk * o->hy.quad[k] - n / wk + wk / o->kappa2;
+    }
+    return ST_OK;
+}
+
+st_status gpdm_obj_update_w(gpdm_obj *o, const double *p)
+{
+    st_status st = gpdm__prepare(o, p, 1, 0);
+    if (st != ST_OK)
+        return st;
+    double n = (double)o->n;
+    for (size_t k = 0; k < o->d; k++) {
+        double den = o->hy.quad[k] + 1.0 / o->kappa2;
+        if (!(den > 0.0) || !isfinite(den))
+            return ST_ENUMERIC;
+        o->w[k] = sqrt(n / den);
+    }
+    return ST_OK;
+}

@@ -1,0 +1,317 @@
+/* test_gpdm.c - the GPDM objective, its gradient and the training schedule against the
+ * 16-frame oracle of research/gpdm.md §5, finite differences and invariants. */
+#include <math.h>
+#include <stdlib.h>
+#include <string.h>
+
+#include "gpdm_obj.h"
+#include "gpdm_tiny.h"
+#include "test.h"
+
+enum { TINY_NP = TINY_N * TINY_Q + GPDM_NHYP };
+
+static gpdm_obj *tiny_obj(const tiny_set *t, double lambda)
+{
+    gpdm_obj *o = NULL;
+    st_error err = {0};
+    st_status st = gpdm_obj_create(&t->data, TINY_Q, lambda, 1e6, &o, &err);
+    if (st != ST_OK)
+        fprintf(stderr, "  gpdm_obj_create: %s\n", err.msg);
+    return o;
+}
+
+static void test_tiny_data_matches_oracle(void)
+{
+    tiny_set t;
+    tiny_make(&t);
+    const double y0[TINY_D] = {-0.02916004, 0.99278058, -0.02579174, 0.24808705, -0.178125};
+    for (int k = 0; k < TINY_D; k++)
+        CHECK_NEAR(t.y[0 + k * TINY_N], y0[k], 1e-8);
+    CHECK_NEAR(t.x[9], 1.05533649, 1e-8);
+    CHECK_NEAR(t.x[9 + TINY_N], 0.29552021, 1e-8);
+}
+
+static void test_objective_oracle(void)
+{
+    tiny_set t;
+    tiny_make(&t);
+    double p[TINY_NP];
+
+    gpdm_obj *o = tiny_obj(&t, 1.0);
+    CHECK(o != NULL);
+    if (!o)
+        return;
+    gpdm_obj_pack(o, t.x, &t.hyp, p);
+    double f = 0.0;
+    gpdm_terms tm;
+    CHECK_EQ_INT(gpdm_obj_eval(o, p, &f, NULL, &tm), ST_OK);
+    CHECK_NEAR(f, 123.5155076601, 1e-8 * 123.5155076601);
+    CHECK_NEAR(tm.ly, 63.5117239840, 1e-8 * 63.5117239840);
+    CHECK_NEAR(tm.lx, 24.7439936266, 1e-8 * 24.7439936266);
+    CHECK_NEAR(tm.lpri, 35.2597900495, 1e-8 * 35.2597900495);
+    double jy = -1.0, jx = -1.0;
+    gpdm_obj_jitter(o, &jy, &jx);
+    CHECK(jy == 0.0 && jx == 0.0); /* positive definite at init without jitter */
+    gpdm_obj_destroy(o);
+
+    /* Balanced: lambda = d/q = 2.5 is the default; differs by (lambda - 1) L_X exactly. */
+    o = tiny_obj(&t, 0.0);
+    CHECK_NEAR(gpdm_obj_lambda(o), 2.5, 0.0);
+    double fb = 0.0;
+    CHECK_EQ_INT(gpdm_obj_eval(o, p, &fb, NULL, NULL), ST_OK);
+    CHECK_NEAR(fb, 160.6314981000, 1e-8 * 160.6314981000);
+    CHECK_NEAR(fb - f, 1.5 * tm.lx, 1e-10);
+
+    double w[TINY_D] = {0.7, 0.85, 1.0, 1.15, 1.3};
+    CHECK_EQ_INT(gpdm_obj_set_w(o, w), ST_OK);
+    CHECK_EQ_INT(gpdm_obj_eval(o, p, &fb, NULL, NULL), ST_OK);
+    CHECK_NEAR(fb, 161.8637626973, 1e-8 * 161.8637626973);
+    gpdm_obj_destroy(o);
+}
+
+static void test_gradient_oracle(void)
+{
+    tiny_set t;
+    tiny_make(&t);
+    gpdm_obj *o = tiny_obj(&t, 0.0);
+    if (!o) {
+        CHECK(0);
+        return;
+    }
+    double p[TINY_NP], g[TINY_NP], gw[TINY_D], f;
+    gpdm_obj_pack(o, t.x, &t.hyp, p);
+    double w[TINY_D] = {0.7, 0.85, 1.0, 1.15, 1.3};
+    gpdm_obj_set_w(o, w);
+    CHECK_EQ_INT(gpdm_obj_eval(o, p, &f, g, NULL), ST_OK);
+    const int rows[3] = {0, 8, 9};
+    const double gx[3][2] = {
+        {3.29411511, -0.86784885}, {1.1797097, 0.36806569}, {4.25383884, 1.20096294}};
+    for (int r = 0; r < 3; r++) {
+        CHECK_NEAR(g[rows[r]], gx[r][0], 1e-7);
+        CHECK_NEAR(g[rows[r] + TINY_N], gx[r][1], 1e-7);
+    }
+    double norm = 0.0;
+    for (int i = 0; i < TINY_N * TINY_Q; i++)
+        norm += g[i] * g[i];
+    CHECK_NEAR(sqrt(norm), 7.9611633059, 1e-9);
+    const double ghy[2] = {6.8301772, -26.38096633};
+    const double ghx[4] = {3.58750517, 1.4246185, 3.28442959, -26.56288128};
+    CHECK_NEAR(g[TINY_N * TINY_Q + 0], ghy[0], 1e-6);
+    CHECK_NEAR(g[TINY_N * TINY_Q + 1], ghy[1], 1e-6);
+    for (int k = 0; k < 4; k++)
+        CHECK_NEAR(g[TINY_N * TINY_Q + 2 + k], ghx[k], 1e-6);
+    const double gwo[TINY_D] = {-21.29418738, -16.94657898, -14.26745122, -13.07305943,
+                                -11.86626329};
+    CHECK_EQ_INT(gpdm_obj_grad_w(o, p, gw), ST_OK);
+    for (int k = 0; k < TINY_D; k++)
+        CHECK_NEAR(gw[k], gwo[k], 1e-6);
+    gpdm_obj_destroy(o);
+}
+
+/* Central differences, h = 1e-6, on every entry of p and of w; each analytic entry must agree
+ * to 1e-5 relative (relative to max(1, |fd|)). Returns the worst relative error seen. */
+static double fd_check(gpdm_obj *o, const double *p0, int block_lo, int block_hi)
+{
+    double p[TINY_NP], g[TINY_NP], f;
+    memcpy(p, p0, sizeof p);
+    CHECK_EQ_INT(gpdm_obj_eval(o, p, &f, g, NULL), ST_OK);
+    const double h = 1e-6;
+    double worst = 0.0;
+    for (int i = block_lo; i < block_hi; i++) {
+        double fp, fm;
+        p[i] = p0[i] + h;
+        CHECK_EQ_INT(gpdm_obj_eval(o, p, &fp, NULL, NULL), ST_OK);
+        p[i] = p0[i] - h;
+        CHECK_EQ_INT(gpdm_obj_eval(o, p, &fm, NULL, NULL), ST_OK);
+        p[i] = p0[i];
+        double fd = (fp - fm) / (2.0 * h);
+        double rel = fabs(fd - g[i]) / fmax(1.0, fabs(fd));
+        if (rel > worst)
+            worst = rel;
+        if (rel > 1e-5)
+            fprintf(stderr, "  entry %d: analytic %.10g fd %.10g\n", i, g[i], fd);
+    }
+    return worst;
+}
+
+static void test_gradient_finite_differences(void)
+{
+    tiny_set t;
+    tiny_make(&t);
+    gpdm_obj *o = tiny_obj(&t, 0.0);
+    if (!o) {
+        CHECK(0);
+        return;
+    }
+    double p[TINY_NP];
+    double w[TINY_D] = {0.7, 0.85, 1.0, 1.15, 1.3};
+    gpdm_obj_set_w(o, w);
+    /* At the oracle point and at a perturbed one (hyperparameters away from their init). */
+    for (int pass = 0; pass < 2; pass++) {
+        gpdm_hyp h = t.hyp;
+        double x[TINY_N * TINY_Q];
+        memcpy(x, t.x, sizeof x);
+        if (pass == 1) {
+            h.fy.gamma = 1.7;
+            h.fy.beta = 20.0;
+            h.fx.a_rbf = 0.6;
+            h.fx.gamma = 0.4;
+            h.fx.a_lin = 0.3;
+            h.fx.beta = 50.0;
+            for (int i = 0; i < TINY_N * TINY_Q; i++)
+                x[i] += 0.05 * sin(3.0 * i + 1.0);
+        }
+        gpdm_obj_pack(o, x, &h, p);
+        double wx = fd_check(o, p, 0, TINY_N * TINY_Q);
+        double wy = fd_check(o, p, TINY_N * TINY_Q, TINY_N * TINY_Q + 2);
+        double wd = fd_check(o, p, TINY_N * TINY_Q + 2, TINY_NP);
+        CHECK(wx < 1e-5);
+        CHECK(wy < 1e-5);
+        CHECK(wd < 1e-5);
+        printf("  pass %d: worst relative error X %.2e theta_Y %.2e theta_X %.2e\n", pass, wx, wy,
+               wd);
+
+        /* w block: central differences of f in w. */
+        double gw[TINY_D], f0;
+        CHECK_EQ_INT(gpdm_obj_grad_w(o, p, gw), ST_OK);
+        CHECK_EQ_INT(gpdm_obj_eval(o, p, &f0, NULL, NULL), ST_OK);
+        double worst = 0.0;
+        for (int k = 0; k < TINY_D; k++) {
+            double ww[TINY_D], fp, fm;
+            memcpy(ww, w, sizeof ww);
+            ww[k] = w[k] + 1e-6;
+            gpdm_obj_set_w(o, ww);
+            gpdm_obj_eval(o, p, &fp, NULL, NULL);
+            ww[k] = w[k] - 1e-6;
+            gpdm_obj_set_w(o, ww);
+            gpdm_obj_eval(o, p, &fm, NULL, NULL);
+            double fd = (fp - fm) / 2e-6;
+            worst = fmax(worst, fabs(fd - gw[k]) / fmax(1.0, fabs(fd)));
+        }
+        gpdm_obj_set_w(o, w);
+        CHECK(worst < 1e-5);
+        printf("  pass %d: worst relative error w %.2e\n", pass, worst);
+    }
+    gpdm_obj_destroy(o);
+}
+
+static void test_closed_form_w(void)
+{
+    tiny_set t;
+    tiny_make(&t);
+    gpdm_obj *o = tiny_obj(&t, 0.0);
+    if (!o) {
+        CHECK(0);
+        return;
+    }
+    double p[TINY_NP], f, gw[TINY_D];
+    gpdm_obj_pack(o, t.x, &t.hyp, p);
+    CHECK_EQ_INT(gpdm_obj_update_w(o, p), ST_OK);
+    const double ws[TINY_D] = {2.67692194, 2.69180163, 3.03890592, 4.68029677, 6.86437861};
+    const double *w = gpdm_obj_w(o);
+    for (int k = 0; k < TINY_D; k++)
+        CHECK_NEAR(w[k], ws[k], 1e-7);
+    CHECK_EQ_INT(gpdm_obj_grad_w(o, p, gw), ST_OK);
+    for (int k = 0; k < TINY_D; k++)
+        CHECK_NEAR(gw[k], 0.0, 1e-12);
+    CHECK_EQ_INT(gpdm_obj_eval(o, p, &f, NULL, NULL), ST_OK);
+    CHECK_NEAR(f, 92.1124208207, 1e-8 * 92.1124208207);
+    gpdm_obj_destroy(o);
+}
+
+/* Reordering whole clips (with the starts updated) leaves L unchanged. */
+static void test_clip_order_invariance(void)
+{
+    tiny_set t;
+    tiny_make(&t);
+    double y2[TINY_N * TINY_D], x2[TINY_N * TINY_Q];
+    /* new order: clip 1 (frames 9..15) then clip 0 (frames 0..8) */
+    for (int r = 0; r < TINY_N; r++) {
+        int src = r < 7 ? r + 9 : r - 7;
+        for (int k = 0; k < TINY_D; k++)
+            y2[r + k * TINY_N] = t.y[src + k * TINY_N];
+        for (int k = 0; k < TINY_Q; k++)
+            x2[r + k * TINY_N] = t.x[src + k * TINY_N];
+    }
+    size_t starts2[2] = {0, 7};
+    gpdm_data d2 = t.data;
+    d2.y = y2;
+    d2.starts = starts2;
+    gpdm_obj *a = tiny_obj(&t, 0.0), *b = NULL;
+    st_error err;
+    CHECK_EQ_INT(gpdm_obj_create(&d2, TINY_Q, 0.0, 1e6, &b, &err), ST_OK);
+    if (!a || !b) {
+        gpdm_obj_destroy(a);
+        gpdm_obj_destroy(b);
+        return;
+    }
+    double pa[TINY_NP], pb[TINY_NP], fa, fb;
+    gpdm_obj_pack(a, t.x, &t.hyp, pa);
+    gpdm_obj_pack(b, x2, &t.hyp, pb);
+    CHECK_EQ_INT(gpdm_obj_eval(a, pa, &fa, NULL, NULL), ST_OK);
+    CHECK_EQ_INT(gpdm_obj_eval(b, pb, &fb, NULL, NULL), ST_OK);
+    CHECK_NEAR(fa, fb, 1e-9 * fabs(fa));
+    gpdm_obj_destroy(a);
+    gpdm_obj_destroy(b);
+}
+
+/* Beyond the clamp the objective is flat in that coordinate and its gradient is zero. */
+static void test_theta_clamp(void)
+{
+    tiny_set t;
+    tiny_make(&t);
+    gpdm_obj *o = tiny_obj(&t, 0.0);
+    if (!o) {
+        CHECK(0);
+        return;
+    }
+    double p[TINY_NP], g[TINY_NP], f1, f2;
+    gpdm_obj_pack(o, t.x, &t.hyp, p);
+    int ib = TINY_N * TINY_Q + 5; /* ln beta_x */
+    p[ib] = log(1e6) + 1.0;
+    CHECK_EQ_INT(gpdm_obj_eval(o, p, &f1, g, NULL), ST_OK);
+    CHECK(g[ib] == 0.0);
+    p[ib] = log(1e6) + 2.0;
+    CHECK_EQ_INT(gpdm_obj_eval(o, p, &f2, NULL, NULL), ST_OK);
+    CHECK(f1 == f2);
+    CHECK_EQ_INT(gpdm_obj_clamp(o, p), 1);
+    CHECK_NEAR(p[ib], log(1e6), 0.0);
+    gpdm_obj_destroy(o);
+}
+
+static void test_bad_data_rejected(void)
+{
+    tiny_set t;
+    tiny_make(&t);
+    gpdm_obj *o = NULL;
+    st_error err = {0};
+    size_t bad_starts[2] = {0, 16};
+    gpdm_data d = t.data;
+    d.starts = bad_starts;
+    CHECK_EQ_INT(gpdm_obj_create(&d, TINY_Q, 0.0, 0.0, &o, &err), ST_EINVAL);
+    CHECK(strstr(err.msg, "clip start") != NULL);
+    size_t starts1[2] = {1, 9};
+    d.starts = starts1;
+    CHECK_EQ_INT(gpdm_obj_create(&d, TINY_Q, 0.0, 0.0, &o, &err), ST_EINVAL);
+    double y[TINY_N * TINY_D];
+    memcpy(y, t.y, sizeof y);
+    y[3 + 2 * TINY_N] = NAN;
+    d = t.data;
+    d.y = y;
+    CHECK_EQ_INT(gpdm_obj_create(&d, TINY_Q, 0.0, 0.0, &o, &err), ST_EINVAL);
+    CHECK(strstr(err.msg, "frame 3") != NULL);
+    CHECK(o == NULL);
+}
+
+int main(void)
+{
+    RUN(test_tiny_data_matches_oracle);
+    RUN(test_objective_oracle);
+    RUN(test_gradient_oracle);
+    RUN(test_gradient_finite_differences);
+    RUN(test_closed_form_w);
+    RUN(test_clip_order_invariance);
+    RUN(test_theta_clamp);
+    RUN(test_bad_data_rejected);
+    return test_summary();
+}
