@@ -131,10 +131,8 @@ void gpdm_obj_destroy(gpdm_obj *o)
     free(o);
 }
 
-st_status gpdm_obj_create(const gpdm_data *data, size_t q, double lambda, double kappa2,
-                          gpdm_obj **out, st_error *err)
+st_status gpdm_data_check(const gpdm_data *data, size_t q, st_error *err)
 {
-    *out = NULL;
     if (!data || !data->y || !data->starts)
         return st_fail(err, ST_EINVAL, 0, "gpdm: missing data");
     size_t n = data->n, d = data->d, nseg = data->nseg;
@@ -162,6 +160,30 @@ st_status gpdm_obj_create(const gpdm_data *data, size_t q, double lambda, double
         }
     }
 
+    return ST_OK;
+}
+
+size_t gpdm_pairs(const size_t *starts, size_t nseg, size_t n, size_t *tin)
+{
+    size_t mm = 0, s = 1;
+    for (size_t t = 0; t + 1 < n; t++) {
+        if (s < nseg && starts[s] == t + 1) {
+            s++;
+            continue;
+        }
+        tin[mm++] = t;
+    }
+    return mm;
+}
+
+st_status gpdm_obj_create(const gpdm_data *data, size_t q, double lambda, double kappa2,
+                          gpdm_obj **out, st_error *err)
+{
+    *out = NULL;
+    st_status cst = gpdm_data_check(data, q, err);
+    if (cst != ST_OK)
+        return cst;
+    size_t n = data->n, d = data->d, nseg = data->nseg;
     gpdm_obj *o = calloc(1, sizeof *o);
     if (!o)
         return st_fail(err, ST_ENOMEM, 0, "gpdm: out of memory");
@@ -189,14 +211,7 @@ st_status gpdm_obj_create(const gpdm_data *data, size_t q, double lambda, double
         return st_fail(err, ST_ENOMEM, 0, "gpdm: out of memory for n=%zu", n);
     }
     memcpy(o->starts, data->starts, nseg * sizeof *o->starts);
-    size_t mm = 0, s = 1;
-    for (size_t t = 0; t + 1 < n; t++) {
-        if (s < nseg && o->starts[s] == t + 1) {
-            s++;
-            continue;
-        }
-        o->tin[mm++] = t;
-    }
+    gpdm_pairs(o->starts, nseg, n, o->tin);
     for (size_t k = 0; k < d; k++)
         o->w[k] = 1.0;
     *out = o;

@@ -82,6 +82,13 @@ typedef struct gpdm_time_stats {
 
 typedef struct gpdm_obj gpdm_obj;
 
+/* Checks data (sizes, finite values, clip starts); the message names the first problem. */
+st_status gpdm_data_check(const gpdm_data *data, size_t q, st_error *err);
+
+/* The dynamics pairs: tin (n - nseg entries) gets every t < n - 1 whose successor t + 1 is not
+ * the first frame of a clip, in increasing order. Returns how many were written. */
+size_t gpdm_pairs(const size_t *starts, size_t nseg, size_t n, size_t *tin);
+
 /* Creates the objective for data with latent dimension q. lambda is the weight of the dynamics
  * term (<= 0 selects the balanced lambda = d / q); kappa2 the variance of the half-normal
  * prior on w (<= 0 selects 1e6). w starts at 1. Validates the data (finite values, segment

@@ -4,8 +4,10 @@
 #include <stdlib.h>
 #include <string.h>
 
+#include "gpdm.h"
 #include "gpdm_obj.h"
 #include "gpdm_tiny.h"
+#include "gpdm_train.h"
 #include "test.h"
 
 enum { TINY_NP = TINY_N * TINY_Q + GPDM_NHYP };
@@ -303,6 +305,226 @@ static void test_bad_data_rejected(void)
     CHECK(o == NULL);
 }
 
+static gpdm_model *tiny_model(const tiny_set *t, const double *w)
+{
+    gpdm_model *m = NULL;
+    st_error err = {0};
+    st_status st = gpdm_model_build(&t->data, TINY_Q, t->x, &t->hyp, w, 2.5, 1e6, &m, &err);
+    if (st != ST_OK)
+        fprintf(stderr, "  gpdm_model_build: %s\n", err.msg);
+    return m;
+}
+
+static void test_prediction_oracle(void)
+{
+    tiny_set t;
+    tiny_make(&t);
+    double w1[TINY_D] = {1, 1, 1, 1, 1};
+    gpdm_model *m = tiny_model(&t, w1);
+    gpdm_ws *ws = NULL;
+    CHECK(m != NULL);
+    if (!m || gpdm_ws_create(m, &ws) != ST_OK) {
+        gpdm_model_free(m);
+        CHECK(0);
+        return;
+    }
+    const double xs[2] = {0.3, -0.2};
+    double y[TINY_D], var, xn[2], varx;
+    CHECK_EQ_INT(gpdm_f(m, xs, y, &var, ws), ST_OK);
+    const double fo[TINY_D] = {-0.34152047, 0.31148781, -0.07693241, -0.0129835, 0.04947899};
+    for (int k = 0; k < TINY_D; k++)
+        CHECK_NEAR(y[k] - m->y_mean[k], fo[k], 1e-8);
+    CHECK_NEAR(var, 0.553672050236, 1e-10);
+    CHECK_EQ_INT(gpdm_g(m, xs, xn, &varx, ws), ST_OK);
+    CHECK_NEAR(xn[0], 0.36165655, 1e-8);
+    CHECK_NEAR(xn[1], 0.07136139, 1e-8);
+    CHECK_NEAR(varx, 0.42276443387, 1e-10);
+
+    /* Mean rollout of the initial dynamics from X[0]. */
+    double out[5 * 2];
+    const double x0[2] = {t.x[0], t.x[TINY_N]};
+    CHECK_EQ_INT(gpdm_rollout(m, x0, 5, out, ws), ST_OK);
+    const double ro[5][2] = {{0.67254152, 0.67213983},
+                             {0.01044306, 0.89234336},
+                             {-0.57264993, 0.5928287},
+                             {-0.75429614, 0.00168993},
+                             {-0.47261372, -0.51288313}};
+    for (int i = 0; i < 5; i++) {
+        CHECK_NEAR(out[i], ro[i][0], 1e-8);
+        CHECK_NEAR(out[i + 5], ro[i][1], 1e-8);
+    }
+
+    /* Jacobian of f against central differences. */
+    double jac[TINY_D * 2], yp[TINY_D], ym[TINY_D];
+    CHECK_EQ_INT(gpdm_f_jacobian(m, xs, jac, ws), ST_OK);
+    for (int c = 0; c < 2; c++) {
+        double a[2] = {xs[0], xs[1]}, b[2] = {xs[0], xs[1]};
+        a[c] += 1e-6;
+        b[c] -= 1e-6;
+        gpdm_f(m, a, yp, NULL, ws);
+        gpdm_f(m, b, ym, NULL, ws);
+        for (int k = 0; k < TINY_D; k++)
+            CHECK_NEAR(jac[k + c * TINY_D], (yp[k] - ym[k]) / 2e-6, 1e-7);
+    }
+    gpdm_ws_free(ws);
+    gpdm_model_free(m);
+}
+
+static void test_style_ik_oracle(void)
+{
+    tiny_set t;
+    tiny_make(&t);
+    double w[TINY_D] = {0.7, 0.85, 1.0, 1.15, 1.3};
+    gpdm_model *m = tiny_model(&t, w);
+    gpdm_ws *ws = NULL;
+    if (!m || gpdm_ws_create(m, &ws) != ST_OK) {
+        gpdm_model_free(m);
+        CHECK(0);
+        return;
+    }
+    const double xs[2] = {0.3, -0.2};
+    double y0[TINY_D], val, grad[2];
+    gpdm_f(m, xs, y0, NULL, ws);
+    for (int k = 0; k < TINY_D; k++)
+        y0[k] += 0.1 * k;
+    CHECK_EQ_INT(gpdm_ik_value(m, xs, y0, &val, grad, ws), ST_OK);
+    CHECK_NEAR(val, -1.018634963277, 1e-10);
+    CHECK_NEAR(grad[0], -0.46001483, 1e-7);
+    CHECK_NEAR(grad[1], 0.32463579, 1e-7);
+
+    /* The latent point of a training pose: starts at that frame's latent, only improves. */
+    for (int i = 0; i < TINY_N; i += 5) {
+        double yi[TINY_D], xi[2], xl[2], v0, v1;
+        for (int k = 0; k < TINY_D; k++)
+            yi[k] = t.y[i + k * TINY_N] + m->y_mean[k];
+        CHECK_EQ_INT((int)gpdm_nearest_frame(m, yi), i);
+        xi[0] = t.x[i];
+        xi[1] = t.x[i + TINY_N];
+        gpdm_ik_value(m, xi, yi, &v0, NULL, ws);
+        CHECK_EQ_INT(gpdm_latent_for_pose(m, yi, 5, xl, &v1, ws), ST_OK);
+        CHECK(v1 <= v0);
+        CHECK(hypot(xl[0] - xi[0], xl[1] - xi[1]) < 0.5);
+    }
+    gpdm_ws_free(ws);
+    gpdm_model_free(m);
+}
+
+static void test_pca_init(void)
+{
+    tiny_set t;
+    tiny_make(&t);
+    double x[TINY_N * TINY_Q];
+    st_error err = {0};
+    CHECK_EQ_INT(gpdm_pca_init(t.y, TINY_N, TINY_D, TINY_N, TINY_Q, x, &err), ST_OK);
+    for (int c = 0; c < TINY_Q; c++) {
+        double mean = 0.0, var = 0.0;
+        for (int i = 0; i < TINY_N; i++)
+            mean += x[i + c * TINY_N] / TINY_N;
+        for (int i = 0; i < TINY_N; i++)
+            var += (x[i + c * TINY_N] - mean) * (x[i + c * TINY_N] - mean) / (TINY_N - 1);
+        CHECK_NEAR(mean, 0.0, 1e-12);
+        CHECK_NEAR(var, 1.0, 1e-10);
+    }
+    /* Columns are uncorrelated. */
+    double cov = 0.0;
+    for (int i = 0; i < TINY_N; i++)
+        cov += x[i] * x[i + TINY_N];
+    CHECK_NEAR(cov, 0.0, 1e-10);
+    /* Sign convention: negating the data flips nothing about the chosen signs' rule, so the
+     * latents of -Y are the negatives only if the rule picks the same entries: check it picks
+     * a positive largest entry by reproducing -Y's init and comparing magnitudes. */
+    double yn[TINY_N * TINY_D], xn[TINY_N * TINY_Q];
+    for (int i = 0; i < TINY_N * TINY_D; i++)
+        yn[i] = -t.y[i];
+    CHECK_EQ_INT(gpdm_pca_init(yn, TINY_N, TINY_D, TINY_N, TINY_Q, xn, &err), ST_OK);
+    for (int i = 0; i < TINY_N * TINY_Q; i++)
+        CHECK_NEAR(xn[i], -x[i], 1e-10);
+    /* q > d is refused. */
+    CHECK_EQ_INT(gpdm_pca_init(t.y, TINY_N, TINY_D, TINY_N, 6, x, &err), ST_EINVAL);
+}
+
+typedef struct ev_log {
+    double f[512];
+    int kind[512];
+    int n;
+} ev_log;
+
+static int log_event(void *ctx, const gpdm_event *ev)
+{
+    ev_log *l = ctx;
+    if (l->n < 512) {
+        l->f[l->n] = ev->f;
+        l->kind[l->n] = ev->kind;
+        l->n++;
+    }
+    return 0;
+}
+
+static void test_train_tiny(void)
+{
+    tiny_set t;
+    tiny_make(&t);
+    gpdm_train_opts o;
+    gpdm_train_opts_default(&o);
+    o.q = TINY_Q;
+    o.iters = 200;
+    static ev_log lg;
+    lg.n = 0;
+    o.progress = log_event;
+    o.progress_ctx = &lg;
+    gpdm_model *a = NULL, *b = NULL;
+    gpdm_train_report ra, rb;
+    st_error err = {0};
+    CHECK_EQ_INT(gpdm_train(&t.data, &o, &a, &ra, &err), ST_OK);
+    o.progress = NULL;
+    CHECK_EQ_INT(gpdm_train(&t.data, &o, &b, &rb, &err), ST_OK);
+    if (!a || !b) {
+        gpdm_model_free(a);
+        gpdm_model_free(b);
+        return;
+    }
+    CHECK_EQ_INT(ra.iters, 200);
+    CHECK(ra.f_final < ra.f_init);
+    CHECK_NEAR(ra.f_final, a->objective, 0.0);
+    /* Deterministic: bit-identical learned values. */
+    CHECK(memcmp(a->x, b->x, TINY_N * TINY_Q * sizeof(double)) == 0);
+    CHECK(memcmp(a->w, b->w, TINY_D * sizeof(double)) == 0);
+    CHECK(memcmp(a->py, b->py, TINY_N * TINY_D * sizeof(double)) == 0);
+    CHECK(memcmp(&a->hyp, &b->hyp, sizeof a->hyp) == 0);
+    /* Monotone across the schedule (W updates may only tie up to rounding). */
+    int mono = 1;
+    for (int i = 2; i < lg.n; i++) {
+        double tol = lg.kind[i] == GPDM_EV_WUPDATE ? 1e-9 * fabs(lg.f[i - 1]) : 0.0;
+        if (lg.f[i] > lg.f[i - 1] + tol)
+            mono = 0;
+    }
+    CHECK(mono);
+    CHECK_EQ_INT(lg.n, 1 + 20 + 200);
+    /* The model's f reproduces the training poses closely at the learned latents. */
+    gpdm_ws *ws = NULL;
+    CHECK_EQ_INT(gpdm_ws_create(a, &ws), ST_OK);
+    double worst = 0.0;
+    for (int i = 0; i < TINY_N; i++) {
+        double xi[2] = {a->x[i], a->x[i + TINY_N]}, y[TINY_D];
+        gpdm_f(a, xi, y, NULL, ws);
+        for (int k = 0; k < TINY_D; k++)
+            worst = fmax(worst, fabs(y[k] - (t.y[i + k * TINY_N])));
+    }
+    CHECK(worst < 0.1);
+    printf("  tiny training: %.6f -> %.6f, worst reconstruction %.2e\n", ra.f_init, ra.f_final,
+           worst);
+    gpdm_ws_free(ws);
+    gpdm_model_free(a);
+    gpdm_model_free(b);
+
+    /* From the oracle's latents the schedule is the hand-run one of test_scg (20 blocks of
+     * W + 10 SCG, about -214.59). */
+    o.x_init = t.x;
+    CHECK_EQ_INT(gpdm_train(&t.data, &o, &a, &ra, &err), ST_OK);
+    CHECK_NEAR(ra.f_final, -214.585978, 1e-5);
+    gpdm_model_free(a);
+}
+
 int main(void)
 {
     RUN(test_tiny_data_matches_oracle);
@@ -313,5 +535,9 @@ int main(void)
     RUN(test_clip_order_invariance);
     RUN(test_theta_clamp);
     RUN(test_bad_data_rejected);
+    RUN(test_prediction_oracle);
+    RUN(test_style_ik_oracle);
+    RUN(test_pca_init);
+    RUN(test_train_tiny);
     return test_summary();
 }
