@@ -1,0 +1,205 @@
+/* test_gp.c - kernels, kernel matrices, their gradients (against finite differences) and GP
+ * prediction (against an explicit inverse). */
+#include <math.h>
+#include <stdlib.h>
+#include <string.h>
+
+#include "gp.h"
+#include "mat.h"
+#include "test.h"
+
+enum { N = 11, Q = 3 };
+
+static void points(double *x, double shift)
+{
+    for (int i = 0; i < N; i++)
+        for (int c = 0; c < Q; c++)
+            x[i + c * N] = sin(1.3 * i + 0.7 * c + shift) + 0.1 * c;
+}
+
+static void test_kernel_matrices(void)
+{
+    double x[N * Q], r[N * N], e[N * N], ky[N * N], kx[N * N];
+    points(x, 0.0);
+    gp_sqdist_lower(x, N, N, Q, r, N);
+    gp_fy_hyp hy = {1.7, 20.0};
+    gp_fx_hyp hx = {0.4, 0.6, 0.8, 50.0};
+    gp_rbf_lower(r, N, N, hy.gamma, 1.0, e, N);
+    gp_fy_matrix(e, N, N, &hy, ky, N);
+    gp_rbf_lower(r, N, N, hx.gamma, hx.a_rbf, e, N);
+    gp_fx_matrix(e, N, x, N, N, Q, &hx, kx, N);
+    for (int j = 0; j < N; j++) {
+        for (int i = j; i < N; i++) {
+            double rr = 0.0, dot = 0.0;
+            for (int c = 0; c < Q; c++) {
+                double d = x[i + c * N] - x[j + c * N];
+                rr += d * d;
+                dot += x[i + c * N] * x[j + c * N];
+            }
+            CHECK_NEAR(r[i + j * N], rr, 1e-14);
+            double wy = exp(-0.5 * hy.gamma * rr) + (i == j ? 1.0 / hy.beta : 0.0);
+            double wx = hx.a_rbf * exp(-0.5 * hx.gamma * rr) + hx.a_lin * dot +
+                        (i == j ? 1.0 / hx.beta : 0.0);
+            CHECK_NEAR(ky[i + j * N], wy, 1e-14);
+            CHECK_NEAR(kx[i + j * N], wx, 1e-14);
+        }
+    }
+}
+
+/* phi(x, theta) = sum_ij G_ij K_X(x, theta)_ij for a fixed symmetric G: the kernel-gradient
+ * routine must give d phi / dx and the hyperparameter sums. */
+static double phi(const double *x, const gp_fx_hyp *h, const double *g)
+{
+    double s = 0.0;
+    for (int i = 0; i < N; i++) {
+        for (int j = 0; j < N; j++) {
+            double rr = 0.0, dot = 0.0;
+            for (int c = 0; c < Q; c++) {
+                double d = x[i + c * N] - x[j + c * N];
+                rr += d * d;
+                dot += x[i + c * N] * x[j + c * N];
+            }
+            double k = h->a_rbf * exp(-0.5 * h->gamma * rr) + h->a_lin * dot +
+                       (i == j ? 1.0 / h->beta : 0.0);
+            s += g[(i > j ? i : j) + (i > j ? j : i) * N] * k;
+        }
+    }
+    return s;
+}
+
+static void test_kernel_gradient(void)
+{
+    double x[N * Q], g[N * N], gb[N * N], r[N * N], e[N * N], gx[N * Q], rowsum[N];
+    points(x, 1.0);
+    for (int j = 0; j < N; j++)
+        for (int i = j; i < N; i++)
+            g[i + j * N] = cos(0.37 * i + 1.1 * j);
+    gp_fx_hyp h = {0.4, 0.6, 0.8, 50.0};
+    gp_sqdist_lower(x, N, N, Q, r, N);
+    gp_rbf_lower(r, N, N, h.gamma, h.a_rbf, e, N);
+    memcpy(gb, g, sizeof gb);
+    /* The linear part's latent gradient is 2 a_lin G x (added by the caller, as gpdm does). */
+    double gsym[N * N];
+    memcpy(gsym, g, sizeof gsym);
+    mat_symmetrize_lower(gsym, N, N);
+    for (int i = 0; i < N; i++)
+        for (int c = 0; c < Q; c++) {
+            double s = 0.0;
+            for (int j = 0; j < N; j++)
+                s += gsym[i + j * N] * x[j + c * N];
+            gx[i + c * N] = 2.0 * h.a_lin * s;
+        }
+    gp_grad_sums sums;
+    CHECK_EQ_INT(gp_rbf_grad(gb, N, e, N, r, N, x, N, N, Q, h.gamma, 1, rowsum, gx, N, &sums),
+                 ST_OK);
+    const double eps = 1e-6;
+    for (int i = 0; i < N * Q; i++) {
+        double xp[N * Q], xm[N * Q];
+        memcpy(xp, x, sizeof xp);
+        memcpy(xm, x, sizeof xm);
+        xp[i] += eps;
+        xm[i] -= eps;
+        double fd = (phi(xp, &h, g) - phi(xm, &h, g)) / (2.0 * eps);
+        CHECK_NEAR(gx[i], fd, 1e-7 * fmax(1.0, fabs(fd)));
+    }
+    /* hyperparameters: d/d a_rbf = sum_b / a_rbf; d/d gamma = -sum_ger/2; d/d beta =
+     * -trace/beta^2; d/d a_lin = sum_gxx */
+    gp_fx_hyp hp = h, hm = h;
+    hp.a_rbf += eps;
+    hm.a_rbf -= eps;
+    CHECK_NEAR(sums.sum_b / h.a_rbf, (phi(x, &hp, g) - phi(x, &hm, g)) / (2 * eps), 1e-7);
+    hp = hm = h;
+    hp.gamma += eps;
+    hm.gamma -= eps;
+    CHECK_NEAR(-0.5 * sums.sum_ger, (phi(x, &hp, g) - phi(x, &hm, g)) / (2 * eps), 1e-7);
+    hp = hm = h;
+    hp.beta += eps;
+    hm.beta -= eps;
+    CHECK_NEAR(-sums.trace_g / (h.beta * h.beta), (phi(x, &hp, g) - phi(x, &hm, g)) / (2 * eps),
+               1e-7);
+    hp = hm = h;
+    hp.a_lin += eps;
+    hm.a_lin -= eps;
+    CHECK_NEAR(sums.sum_gxx, (phi(x, &hp, g) - phi(x, &hm, g)) / (2 * eps), 1e-7);
+}
+
+typedef struct copy_fill {
+    const double *k;
+} copy_fill;
+
+static void fill_copy(void *ctx, double *a, size_t lda)
+{
+    const copy_fill *c = ctx;
+    for (size_t j = 0; j < N; j++)
+        for (size_t i = j; i < N; i++)
+            a[i + j * lda] = c->k[i + j * N];
+}
+
+static void test_prediction(void)
+{
+    double x[N * Q], r[N * N], e[N * N], k[N * N], l[N * N], inv[N * N], y[N * 2], p[N * 2];
+    points(x, 2.0);
+    gp_fx_hyp h = {0.4, 0.6, 0.8, 50.0};
+    gp_sqdist_lower(x, N, N, Q, r, N);
+    gp_rbf_lower(r, N, N, h.gamma, h.a_rbf, e, N);
+    gp_fx_matrix(e, N, x, N, N, Q, &h, k, N);
+    copy_fill cf = {k};
+    CHECK_EQ_INT(mat_chol_jitter(l, N, N, fill_copy, &cf, NULL), ST_OK);
+    memcpy(inv, l, sizeof inv);
+    CHECK_EQ_INT(mat_chol_inverse(inv, N, N, 1), ST_OK);
+    for (int i = 0; i < N * 2; i++)
+        y[i] = sin(0.4 * i);
+    memcpy(p, y, sizeof p);
+    CHECK_EQ_INT(mat_chol_solve(l, N, N, p, 2, N), ST_OK);
+
+    double xs[Q] = {0.2, -0.1, 0.4}, kv[N], dk[N * Q], v[N];
+    gp_kvec(xs, x, N, N, Q, h.gamma, h.a_rbf, h.a_lin, kv);
+    for (int i = 0; i < N; i++) {
+        double rr = 0.0, dot = 0.0;
+        for (int c = 0; c < Q; c++) {
+            double d = xs[c] - x[i + c * N];
+            rr += d * d;
+            dot += xs[c] * x[i + c * N];
+        }
+        CHECK_NEAR(kv[i], h.a_rbf * exp(-0.5 * h.gamma * rr) + h.a_lin * dot, 1e-14);
+    }
+    /* mean = y^T K^-1 k, variance = kss - k^T K^-1 k, with the explicit inverse */
+    double mean[2], var;
+    CHECK_EQ_INT(gp_mean(p, N, N, 2, kv, mean), ST_OK);
+    double kss = h.a_rbf + h.a_lin * (xs[0] * xs[0] + xs[1] * xs[1] + xs[2] * xs[2]) + 1.0 / h.beta;
+    CHECK_EQ_INT(gp_var(l, N, N, kv, kss, v, &var), ST_OK);
+    double m0 = 0.0, m1 = 0.0, quad = 0.0;
+    for (int i = 0; i < N; i++) {
+        double ki = 0.0;
+        for (int j = 0; j < N; j++)
+            ki += inv[i + j * N] * kv[j];
+        m0 += y[i] * ki;
+        m1 += y[i + N] * ki;
+        quad += kv[i] * ki;
+    }
+    CHECK_NEAR(mean[0], m0, 1e-10);
+    CHECK_NEAR(mean[1], m1, 1e-10);
+    CHECK_NEAR(var, kss - quad, 1e-10);
+    CHECK(var > 0.0);
+    gp_kvec_grad(xs, x, N, N, Q, h.gamma, h.a_rbf, h.a_lin, dk);
+    for (int c = 0; c < Q; c++) {
+        double xp[Q], xm[Q], kp[N], km[N];
+        memcpy(xp, xs, sizeof xp);
+        memcpy(xm, xs, sizeof xm);
+        xp[c] += 1e-6;
+        xm[c] -= 1e-6;
+        gp_kvec(xp, x, N, N, Q, h.gamma, h.a_rbf, h.a_lin, kp);
+        gp_kvec(xm, x, N, N, Q, h.gamma, h.a_rbf, h.a_lin, km);
+        for (int i = 0; i < N; i++)
+            CHECK_NEAR(dk[i + c * N], (kp[i] - km[i]) / 2e-6, 1e-8);
+    }
+}
+
+int main(void)
+{
+    mat_blas_set_threads(1);
+    RUN(test_kernel_matrices);
+    RUN(test_kernel_gradient);
+    RUN(test_prediction);
+    return test_summary();
+}
