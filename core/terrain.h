@@ -52,7 +52,18 @@ typedef struct terrain {
 void terrain_init_flat(terrain *t);
 /* Validates and appends. ST_EINVAL / ST_ERANGE with a message naming the bad field. */
 st_status terrain_add(terrain *t, const terrain_feature *f, st_error *err);
-/* Ground height under (x, z). */
+/* Ground height under (x, z). t may be NULL (flat floor). */
 double terrain_height(const terrain *t, double x, double z);
+
+/* A step nosing: the horizontal front edge of a tread, from a to b (world, y = edge height),
+ * with dir the horizontal direction of travel along its flight (x, z). */
+typedef struct terrain_edge {
+    double a[3], b[3];
+    double dir[2];
+} terrain_edge;
+
+/* Writes up to max nosings of every staircase into out; returns how many. Used by the stairs
+ * clearance metric (every nosing the swing foot passes must be cleared). */
+int terrain_nosings(const terrain *t, terrain_edge *out, int max);
 
 #endif
