@@ -53,8 +53,8 @@ void ctl_config_default(ctl_config *cfg);
 /* Creates a controller. model may be NULL only in CTL_MODE_IPM_ONLY; terr may be NULL (flat
  * ground). The controller keeps pointers to model and terr: both must outlive it (the server
  * owns terrain per session and calls ctl_set_terrain when it changes). */
-st_status ctl_create(const gpdm_model *model, const terrain *terr, const ctl_config *cfg,
-                     ctl **out, st_error *err);
+st_status ctl_create(const gpdm_model *model, const terrain *terr, const ctl_config *cfg, ctl **out,
+                     st_error *err);
 void ctl_destroy(ctl *c);
 
 /* Desired walking direction as a horizontal vector (x, z); need not be unit length but must

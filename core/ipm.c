@@ -6,9 +6,9 @@
 
 static const double IPM_PI = 3.14159265358979323846;
 
-/* Measured from the four training clips (forward kinematics of the data/mocap clips): straight-walk root speed
- * 1.09-1.17 m/s (turn clips 0.95), step period 17.7 frames at 30 fps (0.59 s), step length
- * 0.66 m, step width 0.15 m, root height 0.876 m at mid stance and 0.837 m in double support
+/* Measured from the four training clips (forward kinematics of the data/mocap clips): straight-walk
+ * root speed 1.09-1.17 m/s (turn clips 0.95), step period 17.7 frames at 30 fps (0.59 s), step
+ * length 0.66 m, step width 0.15 m, root height 0.876 m at mid stance and 0.837 m in double support
  * (bob 0.04 m). The controller re-measures them from the model's training data. */
 void ipm_params_default(ipm_params *p)
 {
@@ -544,8 +544,8 @@ void ipm_switch(ipm *m, double T)
     ipm_plan(m);
 }
 
-void ipm_init(ipm *m, const ipm_params *p, const ipm_orbit *o, double x, double z,
-              double ground_y, double yaw, int stance, double T)
+void ipm_init(ipm *m, const ipm_params *p, const ipm_orbit *o, double x, double z, double ground_y,
+              double yaw, int stance, double T)
 {
     memset(m, 0, sizeof *m);
     m->p = *p;

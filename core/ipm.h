@@ -52,7 +52,7 @@ typedef struct ipm_params {
     double substep;    /* longest integration sub-step (s) */
     double step_min;   /* shortest / longest sagittal step (m) the planner will place */
     double step_max;
-    int rigid;         /* 1: constant leg length y_top (no height profile) */
+    int rigid; /* 1: constant leg length y_top (no height profile) */
 } ipm_params;
 
 /* Defaults measured from the four training clips (data/mocap/SOURCE.md; numbers in ipm.c). */
@@ -63,15 +63,15 @@ void ipm_params_default(ipm_params *p);
  * > 0) and lateral rate dlat0 at the step start. */
 typedef struct ipm_orbit {
     double half, v_switch, th_switch, lat0, dlat0;
-    double dx0_dv; /* sagittal placement feedback: d(start offset)/d(switch speed) (s) */
+    double dx0_dv;     /* sagittal placement feedback: d(start offset)/d(switch speed) (s) */
     double lat_phi[4]; /* lateral state transition over one step: [l(T); l'(T)] = Phi [l0; l0'] */
 } ipm_orbit;
 
 typedef struct ipm_events {
-    int vertical;       /* the pendulum passed vertical during this call */
-    double t_vertical;  /* its time since the step start (s), sub-step accurate */
-    int dir_changed;    /* the travel direction changed at that vertical */
-    int step_end;       /* the step's duration was reached: call ipm_switch() */
+    int vertical;      /* the pendulum passed vertical during this call */
+    double t_vertical; /* its time since the step start (s), sub-step accurate */
+    int dir_changed;   /* the travel direction changed at that vertical */
+    int step_end;      /* the step's duration was reached: call ipm_switch() */
 } ipm_events;
 
 typedef struct ipm {
@@ -83,15 +83,15 @@ typedef struct ipm {
     double theta, dtheta; /* sagittal angle from vertical and its rate */
     double lat, dlat;     /* COM offset from the pivot along the frame's left axis, and rate */
     double y_top, y_start, y_end, th_start, th_end; /* this step's height profile */
-    double t, T;          /* time since the step start, and the step's duration (s) */
+    double t, T; /* time since the step start, and the step's duration (s) */
     int past_vertical;
     double t_vertical;
-    double dir;           /* pendulum travel direction (rad) */
-    double pending_dir;   /* desired direction to apply at the next vertical */
-    double next[3];       /* planned next pivot, world */
-    double next_T;        /* step duration assumed for the next step when planning */
-    uint64_t steps;       /* support switches so far */
-    double time;          /* total time advanced (s) */
+    double dir;         /* pendulum travel direction (rad) */
+    double pending_dir; /* desired direction to apply at the next vertical */
+    double next[3];     /* planned next pivot, world */
+    double next_T;      /* step duration assumed for the next step when planning */
+    uint64_t steps;     /* support switches so far */
+    double time;        /* total time advanced (s) */
 } ipm;
 
 /* Computes the periodic orbit of params (bisection on the switch speed; about 1 ms). */
@@ -99,8 +99,8 @@ void ipm_orbit_solve(const ipm_params *p, ipm_orbit *o);
 
 /* Starts on the periodic orbit at the beginning of a step: COM over (x, z), ground at height
  * ground_y, facing yaw, with `stance` (0 left, 1 right) the stance foot and duration T. */
-void ipm_init(ipm *m, const ipm_params *p, const ipm_orbit *o, double x, double z,
-              double ground_y, double yaw, int stance, double T);
+void ipm_init(ipm *m, const ipm_params *p, const ipm_orbit *o, double x, double z, double ground_y,
+              double yaw, int stance, double T);
 
 /* COM position and velocity, world. */
 void ipm_com(const ipm *m, double c[3]);

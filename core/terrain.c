@@ -54,8 +54,7 @@ static st_status check_box(const terrain_box *b, st_error *err)
     st_status rc;
     if ((rc = check_range(err, "box.x", b->x, -TERRAIN_MAX_COORD, TERRAIN_MAX_COORD)) ||
         (rc = check_range(err, "box.z", b->z, -TERRAIN_MAX_COORD, TERRAIN_MAX_COORD)) ||
-        (rc = check_range(err, "box.heading", b->heading, -TERRAIN_MAX_ANGLE,
-                          TERRAIN_MAX_ANGLE)) ||
+        (rc = check_range(err, "box.heading", b->heading, -TERRAIN_MAX_ANGLE, TERRAIN_MAX_ANGLE)) ||
         (rc = check_range(err, "box.sx", b->sx, 0.05, 20.0)) ||
         (rc = check_range(err, "box.sz", b->sz, 0.05, 20.0)) ||
         (rc = check_range(err, "box.height", b->height, 0.01, 2.0)))
@@ -153,7 +152,7 @@ int terrain_nosings(const terrain *t, terrain_edge *out, int max)
         if (f->kind != TERRAIN_STAIRS)
             continue;
         const terrain_stairs *s = &f->u.stairs;
-        double fx = sin(s->heading), fz = cos(s->heading); /* forward */
+        double fx = sin(s->heading), fz = cos(s->heading);  /* forward */
         double lx = cos(s->heading), lz = -sin(s->heading); /* left */
         for (int i = 0; i < s->count; i++) {
             if (n >= max)

@@ -181,7 +181,7 @@ static void test_foot_placement_speed(void)
     CHECK_NEAR(sum_len / measured, p.speed * p.step_time, 0.01);
     CHECK_NEAR(sum_w / measured, p.step_width, 0.005);
     CHECK_NEAR(len6, p.speed * p.step_time, 0.01); /* recovered from a 10% push */
-    CHECK(fabs(c[0]) < 0.1);     /* walks straight */
+    CHECK(fabs(c[0]) < 0.1);                       /* walks straight */
 }
 
 /* The COM path has no kink at a switch: position and velocity are continuous across it, and

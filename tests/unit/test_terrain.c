@@ -58,8 +58,8 @@ static void test_stairs_down_and_heading(void)
     /* Heading +90 degrees: the flight descends toward +X. */
     terrain_feature f = stairs(1.0, 0.0, PI / 2, 0.15, 0.28, 4, 1, 0.5);
     CHECK_EQ_INT(terrain_add(&t, &f, &err), ST_OK);
-    CHECK_NEAR(terrain_height(&t, 0.7, 0.0), 0.60, 1e-12);        /* landing */
-    CHECK_NEAR(terrain_height(&t, 1.1, 0.0), 0.45, 1e-12);        /* first tread down */
+    CHECK_NEAR(terrain_height(&t, 0.7, 0.0), 0.60, 1e-12); /* landing */
+    CHECK_NEAR(terrain_height(&t, 1.1, 0.0), 0.45, 1e-12); /* first tread down */
     CHECK_NEAR(terrain_height(&t, 1.0 + 0.28 * 2.5, 0.3), 0.15, 1e-12);
     CHECK_NEAR(terrain_height(&t, 1.0 + 0.28 * 3.5, 0.0), 0.0, 0.0);
     CHECK_NEAR(terrain_height(&t, 0.4, 0.0), 0.0, 0.0); /* behind the landing */
