@@ -1,12 +1,251 @@
-/* cmd_serve.c - `stride serve`: placeholder until its issue lands; says so and fails. */
+/* cmd_serve.c - `stride serve`: parses options into a srv_config and runs the server. */
+#define _GNU_SOURCE
+#include <errno.h>
+#include <getopt.h>
 #include <stdio.h>
+#include <stdlib.h>
+#include <string.h>
+#include <unistd.h>
 
 #include "commands.h"
+#include "srv.h"
+
+static void usage(FILE *out, const srv_config *d)
+{
+    fprintf(
+        out,
+        "usage: stride serve [options]\n\n"
+        "Runs the motion server: one walking controller per WebSocket client (protocol\n"
+        "pose.v1 on /ws, see protocol/PROTOCOL.md), the viewer's files at /, and /healthz,\n"
+        "/readyz, /metrics. Stops on SIGINT/SIGTERM after closing every session.\n\n"
+        "options:\n"
+        "  --host ADDR          listen address (default %s)\n"
+        "  --port N             TCP port, 0 = any free port (default %d)\n"
+        "  --model FILE         trained GPDM model; without it the controller runs\n"
+        "                       ipm-only (pendulum walk, no data)\n"
+        "  --web DIR            directory served at / (default: none)\n"
+        "  --fps N              simulation and frame rate, 36..120 (default %g)\n"
+        "  --threads N          simulation worker threads (default %d = online CPUs)\n"
+        "  --max-sessions N     sessions at once, more get bye server_full (default %d)\n"
+        "  --max-per-ip N       sessions per client address (default %d)\n"
+        "  --max-message BYTES  longest client message (default %zu)\n"
+        "  --rate N             client messages per second (default %g)\n"
+        "  --burst N            message burst allowance (default %g)\n"
+        "  --idle-timeout S     close after S seconds without a client message (default %g)\n"
+        "  --ping-interval S    WebSocket ping after S s of silence, hang up at 2S (default %g)\n"
+        "  --ack-interval MS    ack period announced to clients (default %d)\n"
+        "  --lag-soft MS        withhold frames when acks lag more than this (default %d)\n"
+        "  --lag-hard MS        close with 4003 after this much more lag (default %d)\n"
+        "  --state-hz N         default rate of state messages, 0..10 (default %g)\n"
+        "  --origin LIST        allowed Origin values, comma-separated, '*' = any\n"
+        "                       (default: same host only; no Origin header is allowed)\n"
+        "  --drain-ms MS        shutdown wait for close handshakes, 0..900 (default %d)\n"
+        "  --port-file FILE     write the bound port there once listening\n"
+        "  --verbose            libwebsockets warnings and notices on stderr\n"
+        "  -h, --help           this text\n",
+        d->host, d->port, d->fps, d->threads, d->max_sessions, d->max_per_ip, d->max_message,
+        d->rate, d->burst, d->idle_timeout_s, d->ping_interval_s, d->ack_interval_ms,
+        d->lag_soft_ms, d->lag_hard_ms, d->state_hz, d->drain_ms);
+}
+
+static int parse_double(const char *opt, const char *s, double *out)
+{
+    char *end;
+    errno = 0;
+    double v = strtod(s, &end);
+    if (errno || end == s || *end) {
+        fprintf(stderr, "stride serve: %s: '%s' is not a number\n", opt, s);
+        return -1;
+    }
+    *out = v;
+    return 0;
+}
+
+static int parse_int(const char *opt, const char *s, int *out)
+{
+    char *end;
+    errno = 0;
+    long v = strtol(s, &end, 10);
+    if (errno || end == s || *end || v < -2147483647L || v > 2147483647L) {
+        fprintf(stderr, "stride serve: %s: '%s' is not an integer\n", opt, s);
+        return -1;
+    }
+    *out = (int)v;
+    return 0;
+}
+
+enum {
+    O_HOST = 1000,
+    O_PORT,
+    O_MODEL,
+    O_WEB,
+    O_FPS,
+    O_THREADS,
+    O_MAX_SESSIONS,
+    O_MAX_PER_IP,
+    O_MAX_MESSAGE,
+    O_RATE,
+    O_BURST,
+    O_IDLE,
+    O_PING,
+    O_ACK,
+    O_LAG_SOFT,
+    O_LAG_HARD,
+    O_STATE_HZ,
+    O_ORIGIN,
+    O_DRAIN,
+    O_PORT_FILE,
+    O_VERBOSE,
+    O_HELP
+};
 
 int cmd_serve(int argc, char **argv)
 {
-    (void)argc;
-    (void)argv;
-    fprintf(stderr, "stride serve: not built yet in this version\n");
-    return 1;
+    static const struct option opts[] = {
+        {"host", required_argument, NULL, O_HOST},
+        {"port", required_argument, NULL, O_PORT},
+        {"model", required_argument, NULL, O_MODEL},
+        {"web", required_argument, NULL, O_WEB},
+        {"fps", required_argument, NULL, O_FPS},
+        {"threads", required_argument, NULL, O_THREADS},
+        {"max-sessions", required_argument, NULL, O_MAX_SESSIONS},
+        {"max-per-ip", required_argument, NULL, O_MAX_PER_IP},
+        {"max-message", required_argument, NULL, O_MAX_MESSAGE},
+        {"rate", required_argument, NULL, O_RATE},
+        {"burst", required_argument, NULL, O_BURST},
+        {"idle-timeout", required_argument, NULL, O_IDLE},
+        {"ping-interval", required_argument, NULL, O_PING},
+        {"ack-interval", required_argument, NULL, O_ACK},
+        {"lag-soft", required_argument, NULL, O_LAG_SOFT},
+        {"lag-hard", required_argument, NULL, O_LAG_HARD},
+        {"state-hz", required_argument, NULL, O_STATE_HZ},
+        {"origin", required_argument, NULL, O_ORIGIN},
+        {"drain-ms", required_argument, NULL, O_DRAIN},
+        {"port-file", required_argument, NULL, O_PORT_FILE},
+        {"verbose", no_argument, NULL, O_VERBOSE},
+        {"help", no_argument, NULL, O_HELP},
+        {NULL, 0, NULL, 0},
+    };
+    srv_config cfg, defaults;
+    srv_config_default(&cfg);
+    defaults = cfg;
+    cfg.version = STRIDE_VERSION;
+    const char *model_path = NULL;
+    int c, bad = 0, max_message = (int)cfg.max_message;
+    optind = 1;
+    opterr = 0;
+    while ((c = getopt_long(argc, argv, "h", opts, NULL)) != -1) {
+        const char *name = optind > 1 ? argv[optind - 1] : "?";
+        switch (c) {
+        case O_HOST:
+            cfg.host = optarg;
+            break;
+        case O_PORT:
+            bad |= parse_int(name, optarg, &cfg.port);
+            break;
+        case O_MODEL:
+            model_path = optarg;
+            break;
+        case O_WEB:
+            cfg.web = optarg;
+            break;
+        case O_FPS:
+            bad |= parse_double(name, optarg, &cfg.fps);
+            break;
+        case O_THREADS:
+            bad |= parse_int(name, optarg, &cfg.threads);
+            break;
+        case O_MAX_SESSIONS:
+            bad |= parse_int(name, optarg, &cfg.max_sessions);
+            break;
+        case O_MAX_PER_IP:
+            bad |= parse_int(name, optarg, &cfg.max_per_ip);
+            break;
+        case O_MAX_MESSAGE:
+            bad |= parse_int(name, optarg, &max_message);
+            break;
+        case O_RATE:
+            bad |= parse_double(name, optarg, &cfg.rate);
+            break;
+        case O_BURST:
+            bad |= parse_double(name, optarg, &cfg.burst);
+            break;
+        case O_IDLE:
+            bad |= parse_double(name, optarg, &cfg.idle_timeout_s);
+            break;
+        case O_PING:
+            bad |= parse_double(name, optarg, &cfg.ping_interval_s);
+            break;
+        case O_ACK:
+            bad |= parse_int(name, optarg, &cfg.ack_interval_ms);
+            break;
+        case O_LAG_SOFT:
+            bad |= parse_int(name, optarg, &cfg.lag_soft_ms);
+            break;
+        case O_LAG_HARD:
+            bad |= parse_int(name, optarg, &cfg.lag_hard_ms);
+            break;
+        case O_STATE_HZ:
+            bad |= parse_double(name, optarg, &cfg.state_hz);
+            break;
+        case O_ORIGIN:
+            cfg.origins = optarg;
+            break;
+        case O_DRAIN:
+            bad |= parse_int(name, optarg, &cfg.drain_ms);
+            break;
+        case O_PORT_FILE:
+            cfg.port_file = optarg;
+            break;
+        case O_VERBOSE:
+            cfg.verbose = 1;
+            break;
+        case 'h':
+        case O_HELP:
+            usage(stdout, &defaults);
+            return 0;
+        default:
+            fprintf(stderr, "stride serve: unknown or incomplete option '%s'\n\n",
+                    argv[optind - 1]);
+            usage(stderr, &defaults);
+            return 2;
+        }
+    }
+    if (bad)
+        return 2;
+    if (optind < argc) {
+        fprintf(stderr, "stride serve: unexpected argument '%s'\n", argv[optind]);
+        return 2;
+    }
+    if (max_message < 0) {
+        fprintf(stderr, "stride serve: --max-message: must be positive\n");
+        return 2;
+    }
+    cfg.max_message = (size_t)max_message;
+
+    if (model_path) {
+        if (access(model_path, R_OK) != 0) {
+            fprintf(stderr, "stride serve: --model %s: %s\n", model_path, strerror(errno));
+            return 1;
+        }
+        /* TODO(model): load the GPDM once here and share it (cfg.model, CTL_MODE_FULL) when
+         * core/gpdm.h has a loader; until then the controller runs without data. */
+        fprintf(stderr,
+                "stride serve: note: this build cannot load %s yet (GPDM loader not "
+                "merged): running ipm-only\n",
+                model_path);
+    }
+    cfg.model = NULL;
+    cfg.mode = CTL_MODE_IPM_ONLY;
+
+    st_error err = {0, ""};
+    if (srv_config_check(&cfg, &err) != ST_OK) {
+        fprintf(stderr, "stride serve: %s\n", err.msg);
+        return 2;
+    }
+    if (srv_run(&cfg, &err) != ST_OK) {
+        fprintf(stderr, "stride serve: %s\n", err.msg);
+        return 1;
+    }
+    return 0;
 }

@@ -1,0 +1,123 @@
+/* srv_session.h - one client session: its WebSocket, its controller, and the hand-off
+ * between the service thread (network) and the worker thread that steps it.
+ *
+ * Ownership: the service thread allocates a session when a WebSocket opens and frees it;
+ * while a worker owns the stepping (on_worker), the session is freed only after the worker
+ * has seen `closed` and handed it back through the outbox (srv_sim.h), so no thread can touch
+ * freed memory. Fields are grouped by who may touch them.
+ */
+#ifndef SERVER_SRV_SESSION_H
+#define SERVER_SRV_SESSION_H
+
+#include <libwebsockets.h>
+#include <pthread.h>
+#include <stdint.h>
+
+#include "ctl.h"
+#include "proto_encode.h"
+#include "proto_frame.h"
+#include "proto_msg.h"
+#include "srv_limits.h"
+#include "terrain.h"
+
+struct srv_server;
+
+enum {
+    SRV_OUTQ = 32,     /* queued text messages (hello, error, pong, bye) */
+    SRV_UNACKED = 128, /* frames sent and not yet acked, remembered for the lag bound */
+};
+
+typedef struct srv_outmsg {
+    unsigned char *buf; /* malloc'd, LWS_PRE bytes of headroom before the payload */
+    size_t len;
+    int bye;
+} srv_outmsg;
+
+/* Inputs from the service thread for the worker to apply at its next step. */
+typedef struct srv_inputs {
+    int dir, use_heading; /* a control arrived; which form */
+    double dx, dz, heading;
+    int terrain; /* terr replaces the worker's terrain */
+    terrain terr;
+    int reset;
+    int sub; /* format / rate / state_hz changed */
+    proto_format format;
+    double rate_hz, state_hz;
+} srv_inputs;
+
+typedef struct srv_session {
+    /* ---- immutable after creation ---- */
+    struct srv_server *srv;
+    char sid[24];
+    char addr[64];
+    uint64_t seed;
+    uint64_t t0_ns;     /* session time 0, monotonic */
+    int64_t t0_wall_ms; /* the same instant, Unix ms */
+
+    /* ---- service thread only ---- */
+    struct srv_session *prev, *next; /* srv->sessions, while listed */
+    struct lws *wsi;                 /* NULL once the connection closed */
+    int listed, counted_ip, on_worker;
+    int closing;      /* a bye is queued: no more frames, ignore input */
+    int close_now;    /* the bye went out: close at the next writeable */
+    int close_reason; /* proto_bye, valid when closing */
+    srv_outmsg outq[SRV_OUTQ];
+    int oq_head, oq_len;
+    unsigned char *rx; /* reassembly of one client message */
+    size_t rx_len, rx_cap, rx_total;
+    int rx_active, rx_binary, rx_over;
+    srv_bucket bucket;
+    uint64_t rl_since_ns, rl_last_error_ns; /* rate-limit streak, last rate_limited error */
+    uint64_t last_msg_ns;                   /* last valid message (idle timeout) */
+    terrain terr; /* what the client has set, for terrain "add" */
+    struct {
+        uint32_t seq;
+        uint64_t ns;
+    } unacked[SRV_UNACKED];
+    int ua_head, ua_len;
+    int64_t last_sent_seq, last_acked; /* -1: none yet */
+    proto_format format_svc;           /* the subscription as last set by the client */
+    double rate_svc, state_svc;
+    unsigned char sendbuf[LWS_PRE + PROTO_FRAME_JSON_MAX];
+
+    /* ---- shared: under m ---- */
+    pthread_mutex_t m;
+    int closed; /* the connection is gone; the worker releases the session */
+    srv_inputs in;
+    unsigned char frame[PROTO_FRAME_JSON_MAX]; /* newest unsent frame, encoded */
+    size_t frame_len;
+    int frame_new, frame_binary;
+    uint32_t frame_seq;
+    char state[PROTO_STATE_MAX];
+    size_t state_len;
+    int state_new;
+    int gap;           /* frames were lost since the last one sent: next frame gets resync */
+    int notify_queued; /* an outbox event for this session is pending */
+    int failed;        /* the controller failed: the service closes with bye internal */
+    uint64_t frames_sent, frames_dropped;
+    double lag_ms, speed;
+    int terrain_features;
+
+    /* ---- worker only ---- */
+    ctl *c;
+    terrain terr_live; /* the controller points at this */
+    uint64_t n;        /* next step index = next frame seq */
+    uint64_t grid_ns; /* origin of the step grid (t0, moved on by skipped overruns) */
+    uint64_t due_ns;
+    int heap_i;
+    proto_format format;
+    double rate_hz, state_hz;
+    uint64_t next_state_n;
+    unsigned pending_flags; /* reset / terrain flags waiting for the next sent frame */
+    int stopped;            /* failed: no more steps */
+} srv_session;
+
+/* Allocates a session with fresh ids and clock origin. NULL when out of memory. */
+srv_session *srv_session_new(struct srv_server *srv);
+/* Frees the session and everything it owns (controller included). */
+void srv_session_free(srv_session *s);
+
+/* Appends a text message (copied). Returns 0, or -1 if the queue is full or out of memory. */
+int srv_session_queue(srv_session *s, const char *msg, size_t len, int bye);
+
+#endif

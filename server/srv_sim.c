@@ -1,0 +1,579 @@
+/* srv_sim.c - simulation worker threads (see srv_sim.h).
+ *
+ * Timing: each session has its own grid due_n = t0 + n * 1e9 / fps, anchored at its connect
+ * time, so sessions are naturally staggered and never drift. A worker sleeps on a condition
+ * variable (CLOCK_MONOTONIC) until the earliest due time, then steps every session due within
+ * SIM_SLACK_NS. A session more than one period behind skips the missed steps (counted as
+ * overruns) instead of bursting to catch up, which would only deepen an overload.
+ */
+#define _GNU_SOURCE
+#include "srv_sim.h"
+
+#include <errno.h>
+#include <math.h>
+#include <pthread.h>
+#include <signal.h>
+#include <stdatomic.h>
+#include <stdlib.h>
+#include <string.h>
+#include <time.h>
+
+#include "srv_clock.h"
+#include "srv_server.h"
+
+enum {
+    SIM_SLACK_NS = 300000,       /* step sessions due within 0.3 ms together */
+    SIM_IDLE_WAIT_NS = 200000000 /* heartbeat period when nothing is due */
+};
+
+typedef struct srv_worker {
+    struct srv_sim *sim;
+    int index;
+    pthread_t th;
+    int started;
+    pthread_mutex_t m; /* guards inbox and stop */
+    pthread_cond_t cv;
+    srv_session **inbox;
+    int nin, capin;
+    int stop;
+    srv_session **heap; /* worker only */
+    int nheap, capheap;
+    srv_event *local; /* events of one pass, flushed to the outbox at once */
+    int nlocal, caplocal;
+    atomic_int nsessions;
+    atomic_uint_fast64_t heartbeat_ns, busy_ns;
+} srv_worker;
+
+struct srv_sim {
+    srv_server *srv;
+    srv_worker *w;
+    int n;
+    pthread_mutex_t om; /* outbox */
+    srv_event *out, *spare;
+    size_t nout, capout, capspare;
+};
+
+/* ---- min-heap by due_ns ---------------------------------------------------------------- */
+
+static void heap_swap(srv_worker *w, int a, int b)
+{
+    srv_session *t = w->heap[a];
+    w->heap[a] = w->heap[b];
+    w->heap[b] = t;
+    w->heap[a]->heap_i = a;
+    w->heap[b]->heap_i = b;
+}
+
+static void heap_up(srv_worker *w, int i)
+{
+    while (i > 0) {
+        int p = (i - 1) / 2;
+        if (w->heap[p]->due_ns <= w->heap[i]->due_ns)
+            break;
+        heap_swap(w, p, i);
+        i = p;
+    }
+}
+
+static void heap_down(srv_worker *w, int i)
+{
+    for (;;) {
+        int l = 2 * i + 1, r = l + 1, m = i;
+        if (l < w->nheap && w->heap[l]->due_ns < w->heap[m]->due_ns)
+            m = l;
+        if (r < w->nheap && w->heap[r]->due_ns < w->heap[m]->due_ns)
+            m = r;
+        if (m == i)
+            return;
+        heap_swap(w, i, m);
+        i = m;
+    }
+}
+
+static int heap_push(srv_worker *w, srv_session *s)
+{
+    if (w->nheap == w->capheap) {
+        int cap = w->capheap ? 2 * w->capheap : 64;
+        srv_session **h = realloc(w->heap, (size_t)cap * sizeof *h);
+        if (!h)
+            return -1;
+        w->heap = h;
+        w->capheap = cap;
+    }
+    w->heap[w->nheap] = s;
+    s->heap_i = w->nheap++;
+    heap_up(w, s->heap_i);
+    return 0;
+}
+
+static void heap_pop_top(srv_worker *w)
+{
+    w->heap[0]->heap_i = -1;
+    w->nheap--;
+    if (w->nheap > 0) {
+        w->heap[0] = w->heap[w->nheap];
+        w->heap[0]->heap_i = 0;
+        heap_down(w, 0);
+    }
+}
+
+/* ---- events ------------------------------------------------------------------------------ */
+
+static void local_event(srv_worker *w, srv_session *s, srv_event_kind kind)
+{
+    if (w->nlocal == w->caplocal) {
+        int cap = w->caplocal ? 2 * w->caplocal : 256;
+        srv_event *e = realloc(w->local, (size_t)cap * sizeof *e);
+        if (!e)
+            return; /* the session is re-notified at its next step */
+        w->local = e;
+        w->caplocal = cap;
+    }
+    w->local[w->nlocal].s = s;
+    w->local[w->nlocal].kind = kind;
+    w->nlocal++;
+}
+
+static void flush_events(srv_worker *w)
+{
+    if (!w->nlocal)
+        return;
+    srv_sim *sim = w->sim;
+    pthread_mutex_lock(&sim->om);
+    if (sim->nout + (size_t)w->nlocal > sim->capout) {
+        size_t cap = sim->capout ? sim->capout : 1024;
+        while (cap < sim->nout + (size_t)w->nlocal)
+            cap *= 2;
+        srv_event *e = realloc(sim->out, cap * sizeof *e);
+        if (e) {
+            sim->out = e;
+            sim->capout = cap;
+        }
+    }
+    size_t room = sim->capout - sim->nout, n = (size_t)w->nlocal;
+    if (n > room) {
+        /* Out of memory: keep RELEASE events (they free memory), drop OUTPUT ones. */
+        size_t k = 0;
+        for (size_t i = 0; i < n && k < room; i++)
+            if (w->local[i].kind == SRV_EV_RELEASE)
+                sim->out[sim->nout + k++] = w->local[i];
+        n = k;
+    } else {
+        memcpy(sim->out + sim->nout, w->local, n * sizeof *w->local);
+    }
+    sim->nout += n;
+    pthread_mutex_unlock(&sim->om);
+    w->nlocal = 0;
+    lws_cancel_service(sim->srv->ctx);
+}
+
+size_t srv_sim_drain(srv_sim *sim, const srv_event **events)
+{
+    pthread_mutex_lock(&sim->om);
+    /* Swap buffers: the caller reads the old one while workers append to the other. */
+    srv_event *full = sim->out;
+    size_t n = sim->nout, cap = sim->capout;
+    sim->out = sim->spare;
+    sim->capout = sim->capspare;
+    sim->nout = 0;
+    sim->spare = full;
+    sim->capspare = cap;
+    pthread_mutex_unlock(&sim->om);
+    *events = full;
+    return n;
+}
+
+/* ---- stepping ---------------------------------------------------------------------------- */
+
+static uint64_t due_of(const srv_session *s, uint64_t n, double fps)
+{
+    return s->grid_ns + (uint64_t)llround((double)n * 1e9 / fps);
+}
+
+/* Whether frame n is sent at rate_hz out of fps: when floor(n * rate / fps) advances. */
+static int rate_selects(uint64_t n, double rate_hz, double fps)
+{
+    if (rate_hz >= fps)
+        return 1;
+    if (rate_hz <= 0.0)
+        return 0;
+    if (n == 0)
+        return 1;
+    return floor((double)n * rate_hz / fps) != floor((double)(n - 1) * rate_hz / fps);
+}
+
+static int all_finite(const ctl_frame *f)
+{
+    for (int i = 0; i < SKEL_NDOF; i++)
+        if (!isfinite(f->dof[i]))
+            return 0;
+    return 1;
+}
+
+/* One step of one session. Returns 1 if the session is done (closed) and left the heap. */
+static int step_session(srv_worker *w, srv_session *s, uint64_t now)
+{
+    srv_server *srv = w->sim->srv;
+    srv_metrics *mt = &srv->metrics;
+    double fps = srv->cfg.fps;
+
+    srv_inputs in;
+    pthread_mutex_lock(&s->m);
+    if (s->closed) {
+        pthread_mutex_unlock(&s->m);
+        return 1;
+    }
+    in = s->in;
+    s->in.dir = s->in.terrain = s->in.reset = s->in.sub = 0;
+    pthread_mutex_unlock(&s->m);
+
+    if (s->stopped)
+        return 0;
+    if (in.sub) {
+        s->format = in.format;
+        s->rate_hz = in.rate_hz;
+        if (in.state_hz != s->state_hz) {
+            s->state_hz = in.state_hz;
+            s->next_state_n = s->n;
+        }
+    }
+    if (in.reset) {
+        ctl_reset(s->c);
+        s->pending_flags |= PROTO_FLAG_RESET;
+    }
+    if (in.terrain) {
+        s->terr_live = in.terr;
+        ctl_set_terrain(s->c, &s->terr_live);
+        s->pending_flags |= PROTO_FLAG_TERRAIN;
+    }
+    if (in.dir) {
+        if (in.use_heading)
+            ctl_set_heading(s->c, in.heading);
+        else
+            ctl_set_direction(s->c, in.dx, in.dz);
+    }
+
+    if (now > s->due_ns)
+        srv_hist_observe_ns(&mt->tick_lateness, now - s->due_ns);
+    else
+        srv_hist_observe_ns(&mt->tick_lateness, 0);
+    ctl_frame fr;
+    uint64_t t0 = srv_clock_ns();
+    st_status st = ctl_step(s->c, &fr);
+    uint64_t t1 = srv_clock_ns();
+    srv_hist_observe_ns(&mt->synthesis, t1 - t0);
+    atomic_fetch_add_explicit(&mt->ticks, 1, memory_order_relaxed);
+
+    uint64_t n = s->n;
+    int fail = st != ST_OK || !all_finite(&fr);
+    int send = !fail && rate_selects(n, s->rate_hz, fps);
+    int state = !fail && s->state_hz > 0.0 && n >= s->next_state_n;
+
+    proto_frame pf;
+    if (send) {
+        pf.seq = (uint32_t)n;
+        pf.t = (double)n / fps;
+        pf.ndof = SKEL_NDOF;
+        for (int i = 0; i < SKEL_NDOF; i++)
+            pf.q[i] = (float)fr.dof[i];
+        unsigned flags = s->pending_flags;
+        s->pending_flags = 0;
+        if (fr.stance == SKEL_RIGHT)
+            flags |= PROTO_FLAG_STANCE_RIGHT;
+        if (fr.contact[SKEL_LEFT])
+            flags |= PROTO_FLAG_CONTACT_L;
+        if (fr.contact[SKEL_RIGHT])
+            flags |= PROTO_FLAG_CONTACT_R;
+        pf.flags = (uint16_t)flags;
+    }
+
+    int notify = 0;
+    pthread_mutex_lock(&s->m);
+    if (fail) {
+        s->failed = 1;
+        s->stopped = 1;
+        notify = 1;
+    }
+    if (send) {
+        if (s->frame_new) {
+            /* The previous frame never left: latest wins, the old one is dropped. */
+            s->frames_dropped++;
+            atomic_fetch_add_explicit(&mt->frames_dropped_unsent, 1, memory_order_relaxed);
+            s->gap = 1;
+        }
+        if (s->gap)
+            pf.flags |= PROTO_FLAG_RESYNC;
+        s->gap = 0;
+        if (s->format == PROTO_FORMAT_JSON) {
+            s->frame_len = proto_frame_encode_json(&pf, (char *)s->frame, sizeof s->frame);
+            s->frame_binary = 0;
+        } else {
+            s->frame_len = proto_frame_encode_binary(&pf, s->frame, sizeof s->frame);
+            s->frame_binary = 1;
+        }
+        s->frame_seq = pf.seq;
+        s->frame_new = s->frame_len > 0;
+        notify = 1;
+    }
+    if (state) {
+        proto_state ps = {
+            .seq = (uint32_t)n,
+            .t = (double)n / fps,
+            .heading = fr.heading,
+            .desired_heading = fr.desired_heading,
+            .com = {fr.com[0], fr.com[1], fr.com[2]},
+            .foot_current = {fr.foot_current[0], fr.foot_current[1], fr.foot_current[2]},
+            .foot_next = {fr.foot_next[0], fr.foot_next[1], fr.foot_next[2]},
+            .stance = fr.stance,
+            .step_index = fr.step_index,
+            .speed = s->speed,
+            .terrain_features = s->terr_live.count,
+            .frames_sent = s->frames_sent,
+            .frames_dropped = s->frames_dropped,
+            .lag_ms = s->lag_ms,
+        };
+        s->state_len = proto_encode_state(&ps, s->state, sizeof s->state);
+        s->state_new = s->state_len > 0;
+        s->next_state_n = n + (uint64_t)fmax(1.0, floor(fps / s->state_hz + 0.5));
+        notify = 1;
+    }
+    if (notify && !s->notify_queued) {
+        s->notify_queued = 1;
+    } else {
+        notify = 0;
+    }
+    pthread_mutex_unlock(&s->m);
+    if (notify)
+        local_event(w, s, SRV_EV_OUTPUT);
+
+    /* Next due time on the grid; skip whole periods if we fell more than one behind. */
+    s->n = n + 1;
+    s->due_ns = due_of(s, s->n, fps);
+    uint64_t period = (uint64_t)(1e9 / fps);
+    if (s->due_ns + period < now) {
+        uint64_t behind = (now - s->due_ns) / period;
+        atomic_fetch_add_explicit(&mt->tick_overruns, behind, memory_order_relaxed);
+        /* Keep seq = step count: the frame index advances only when the controller steps, so
+         * the grid restarts from here (session time then lags the wall clock, by design). */
+        s->grid_ns += behind * period;
+        s->due_ns = due_of(s, s->n, fps);
+    }
+    return 0;
+}
+
+static void timespec_at(uint64_t ns, struct timespec *ts)
+{
+    ts->tv_sec = (time_t)(ns / 1000000000ull);
+    ts->tv_nsec = (long)(ns % 1000000000ull);
+}
+
+static void *worker_main(void *arg)
+{
+    srv_worker *w = arg;
+    double fps = w->sim->srv->cfg.fps;
+    for (;;) {
+        pthread_mutex_lock(&w->m);
+        for (;;) {
+            for (int i = 0; i < w->nin; i++) {
+                srv_session *s = w->inbox[i];
+                s->n = 0;
+                s->grid_ns = s->t0_ns;
+                s->due_ns = due_of(s, 0, fps);
+                if (heap_push(w, s) != 0) {
+                    /* Cannot happen (the heap is reserved for max_sessions at start). If it
+                     * did, fail the session: the service closes it; its memory is leaked
+                     * rather than freed under another thread's feet. */
+                    pthread_mutex_lock(&s->m);
+                    s->failed = 1;
+                    s->notify_queued = 1;
+                    pthread_mutex_unlock(&s->m);
+                    local_event(w, s, SRV_EV_OUTPUT);
+                }
+            }
+            w->nin = 0;
+            uint64_t now = srv_clock_ns();
+            atomic_store_explicit(&w->heartbeat_ns, now, memory_order_relaxed);
+            if (w->stop)
+                break;
+            if (w->nheap && w->heap[0]->due_ns <= now + SIM_SLACK_NS)
+                break;
+            uint64_t until = now + SIM_IDLE_WAIT_NS;
+            if (w->nheap && w->heap[0]->due_ns < until)
+                until = w->heap[0]->due_ns;
+            struct timespec ts;
+            timespec_at(until, &ts);
+            pthread_cond_timedwait(&w->cv, &w->m, &ts);
+        }
+        int stop = w->stop;
+        pthread_mutex_unlock(&w->m);
+        if (stop)
+            break;
+
+        uint64_t start = srv_clock_ns(), now = start;
+        while (w->nheap && w->heap[0]->due_ns <= now + SIM_SLACK_NS) {
+            srv_session *s = w->heap[0];
+            if (step_session(w, s, now)) {
+                heap_pop_top(w);
+                atomic_fetch_sub_explicit(&w->nsessions, 1, memory_order_relaxed);
+                ctl_destroy(s->c);
+                s->c = NULL;
+                local_event(w, s, SRV_EV_RELEASE);
+            } else {
+                heap_down(w, 0);
+            }
+            now = srv_clock_ns();
+        }
+        atomic_fetch_add_explicit(&w->busy_ns, now - start, memory_order_relaxed);
+        flush_events(w);
+    }
+    flush_events(w);
+    return NULL;
+}
+
+/* ---- lifecycle ---------------------------------------------------------------------------- */
+
+st_status srv_sim_start(srv_server *srv, int nthreads, srv_sim **out, st_error *err)
+{
+    srv_sim *sim = calloc(1, sizeof *sim);
+    if (!sim)
+        return st_fail(err, ST_ENOMEM, 0, "workers: out of memory");
+    sim->srv = srv;
+    sim->n = nthreads;
+    sim->w = calloc((size_t)nthreads, sizeof *sim->w);
+    if (!sim->w) {
+        free(sim);
+        return st_fail(err, ST_ENOMEM, 0, "workers: out of memory");
+    }
+    pthread_mutex_init(&sim->om, NULL);
+    /* Workers must not take SIGINT/SIGTERM: the service thread's poll has to see them. */
+    sigset_t all, old;
+    sigfillset(&all);
+    pthread_sigmask(SIG_BLOCK, &all, &old);
+    st_status rc = ST_OK;
+    for (int i = 0; i < nthreads; i++) {
+        srv_worker *w = &sim->w[i];
+        w->sim = sim;
+        w->index = i;
+        pthread_mutex_init(&w->m, NULL);
+        pthread_condattr_t ca;
+        pthread_condattr_init(&ca);
+        pthread_condattr_setclock(&ca, CLOCK_MONOTONIC);
+        pthread_cond_init(&w->cv, &ca);
+        pthread_condattr_destroy(&ca);
+        atomic_init(&w->nsessions, 0);
+        atomic_init(&w->heartbeat_ns, srv_clock_ns());
+        atomic_init(&w->busy_ns, 0);
+        w->capheap = srv->cfg.max_sessions > 0 ? srv->cfg.max_sessions : 64;
+        w->heap = malloc((size_t)w->capheap * sizeof *w->heap);
+        if (!w->heap) {
+            w->capheap = 0;
+            rc = st_fail(err, ST_ENOMEM, 0, "workers: out of memory");
+            break;
+        }
+        if (pthread_create(&w->th, NULL, worker_main, w) != 0) {
+            rc = st_fail(err, ST_ENOMEM, 0, "workers: cannot create thread %d", i);
+            break;
+        }
+        w->started = 1;
+    }
+    pthread_sigmask(SIG_SETMASK, &old, NULL);
+    *out = sim;
+    if (rc != ST_OK)
+        srv_sim_stop(sim);
+    return rc;
+}
+
+void srv_sim_add(srv_sim *sim, srv_session *s)
+{
+    srv_worker *best = &sim->w[0];
+    for (int i = 1; i < sim->n; i++)
+        if (atomic_load(&sim->w[i].nsessions) < atomic_load(&best->nsessions))
+            best = &sim->w[i];
+    s->on_worker = 1;
+    s->format = PROTO_FORMAT_BINARY;
+    s->rate_hz = sim->srv->cfg.fps;
+    s->state_hz = sim->srv->cfg.state_hz;
+    s->next_state_n = 0;
+    atomic_fetch_add(&best->nsessions, 1);
+    pthread_mutex_lock(&best->m);
+    if (best->nin == best->capin) {
+        int cap = best->capin ? 2 * best->capin : 64;
+        srv_session **in = realloc(best->inbox, (size_t)cap * sizeof *in);
+        if (in) {
+            best->inbox = in;
+            best->capin = cap;
+        }
+    }
+    if (best->nin < best->capin) {
+        best->inbox[best->nin++] = s;
+    } else {
+        /* Out of memory: the session never reaches a worker; the service frees it on close. */
+        s->on_worker = 0;
+        pthread_mutex_lock(&s->m);
+        s->failed = 1;
+        pthread_mutex_unlock(&s->m);
+        atomic_fetch_sub(&best->nsessions, 1);
+    }
+    pthread_cond_signal(&best->cv);
+    pthread_mutex_unlock(&best->m);
+}
+
+int srv_sim_alive(srv_sim *sim, uint64_t now_ns, uint64_t max_age_ns)
+{
+    for (int i = 0; i < sim->n; i++) {
+        uint64_t hb = atomic_load_explicit(&sim->w[i].heartbeat_ns, memory_order_relaxed);
+        if (!sim->w[i].started || (now_ns > hb && now_ns - hb > max_age_ns))
+            return 0;
+    }
+    return 1;
+}
+
+uint64_t srv_sim_busy_ns(srv_sim *sim)
+{
+    uint64_t t = 0;
+    for (int i = 0; i < sim->n; i++)
+        t += atomic_load_explicit(&sim->w[i].busy_ns, memory_order_relaxed);
+    return t;
+}
+
+int srv_sim_threads(const srv_sim *sim)
+{
+    return sim->n;
+}
+
+void srv_sim_stop(srv_sim *sim)
+{
+    if (!sim)
+        return;
+    for (int i = 0; i < sim->n; i++) {
+        srv_worker *w = &sim->w[i];
+        if (!w->started)
+            continue;
+        pthread_mutex_lock(&w->m);
+        w->stop = 1;
+        pthread_cond_signal(&w->cv);
+        pthread_mutex_unlock(&w->m);
+        pthread_join(w->th, NULL);
+    }
+    /* Every session a worker still knows of, plus those handed back and not yet freed. */
+    for (int i = 0; i < sim->n; i++) {
+        srv_worker *w = &sim->w[i];
+        for (int k = 0; k < w->nheap; k++)
+            srv_session_free(w->heap[k]);
+        for (int k = 0; k < w->nin; k++)
+            srv_session_free(w->inbox[k]);
+        free(w->heap);
+        free(w->inbox);
+        free(w->local);
+        pthread_mutex_destroy(&w->m);
+        pthread_cond_destroy(&w->cv);
+    }
+    for (size_t k = 0; k < sim->nout; k++)
+        if (sim->out[k].kind == SRV_EV_RELEASE)
+            srv_session_free(sim->out[k].s);
+    free(sim->out);
+    free(sim->spare);
+    pthread_mutex_destroy(&sim->om);
+    free(sim->w);
+    free(sim);
+}

@@ -1,0 +1,615 @@
+/* srv_ws.c - the pose.v1 WebSocket protocol: handshake checks, sessions, client messages,
+ * the single place frames are written (LWS_CALLBACK_SERVER_WRITEABLE), flow control by acks,
+ * limits, and the drain on shutdown. Service thread only.
+ */
+#define _GNU_SOURCE
+#include <stdio.h>
+#include <stdlib.h>
+#include <string.h>
+#include <time.h>
+
+#include "proto_version.h"
+#include "srv_clock.h"
+#include "srv_server.h"
+#include "srv_sim.h"
+
+enum {
+    HOUSE_PERIOD_US = 100000, /* housekeeping: idle, lag, drain, load */
+    RETRY_AFTER_MS = 1000,
+};
+
+static const uint64_t RATE_STREAK_NS = 3000000000ull; /* over the rate this long: bye */
+
+typedef struct ws_pss {
+    srv_session *s;
+} ws_pss;
+
+static uint64_t ms_ns(double ms)
+{
+    return (uint64_t)(ms * 1e6);
+}
+
+static int64_t wall_ms(void)
+{
+    struct timespec ts;
+    clock_gettime(CLOCK_REALTIME, &ts);
+    return (int64_t)ts.tv_sec * 1000 + ts.tv_nsec / 1000000;
+}
+
+/* ---- sending helpers ---------------------------------------------------------------------- */
+
+static void queue_text(srv_session *s, const char *msg, size_t len)
+{
+    if (!len || srv_session_queue(s, msg, len, 0) != 0)
+        return; /* full queue: a reply is lost, never the session */
+    lws_callback_on_writable(s->wsi);
+}
+
+static void send_error(srv_server *srv, srv_session *s, const proto_error *e)
+{
+    char buf[PROTO_SMALL_MAX];
+    atomic_fetch_add_explicit(&srv->metrics.errors[e->code], 1, memory_order_relaxed);
+    queue_text(s, buf, proto_encode_error(e, 0, buf, sizeof buf));
+}
+
+/* Queues bye and closes after it. Frames stop at once. */
+static void send_bye(srv_server *srv, srv_session *s, proto_bye reason, const char *message)
+{
+    if (s->closing || !s->wsi)
+        return;
+    char buf[PROTO_SMALL_MAX];
+    int retry = (reason == PROTO_BYE_SHUTDOWN || reason == PROTO_BYE_SERVER_FULL ||
+                 reason == PROTO_BYE_IP_LIMIT)
+                    ? RETRY_AFTER_MS
+                    : -1;
+    size_t n = proto_encode_bye(reason, message, retry, buf, sizeof buf);
+    if (s->oq_len >= SRV_OUTQ) {
+        /* Make room: the bye matters more than a pending error or pong. */
+        srv_outmsg *m = &s->outq[(s->oq_head + s->oq_len - 1) % SRV_OUTQ];
+        free(m->buf);
+        s->oq_len--;
+    }
+    if (srv_session_queue(s, buf, n, 1) != 0)
+        s->close_now = 1; /* no memory even for the bye: close with the code only */
+    s->closing = 1;
+    s->close_reason = (int)reason;
+    (void)srv;
+    lws_callback_on_writable(s->wsi);
+}
+
+/* ---- session list ------------------------------------------------------------------------- */
+
+static void list_add(srv_server *srv, srv_session *s)
+{
+    s->next = srv->sessions;
+    s->prev = NULL;
+    if (srv->sessions)
+        srv->sessions->prev = s;
+    srv->sessions = s;
+    s->listed = 1;
+    srv->nsessions++;
+}
+
+static void list_remove(srv_server *srv, srv_session *s)
+{
+    if (!s->listed)
+        return;
+    if (s->prev)
+        s->prev->next = s->next;
+    else
+        srv->sessions = s->next;
+    if (s->next)
+        s->next->prev = s->prev;
+    s->listed = 0;
+    srv->nsessions--;
+}
+
+/* ---- handshake ---------------------------------------------------------------------------- */
+
+static int filter_handshake(srv_server *srv, struct lws *wsi)
+{
+    char uri[256] = "", origin[256] = "", host[256] = "";
+    lws_hdr_copy(wsi, uri, sizeof uri, WSI_TOKEN_GET_URI);
+    if (strcmp(uri, "/ws") != 0) {
+        atomic_fetch_add(&srv->metrics.handshakes_rejected[SRV_REJECT_PATH], 1);
+        return 1;
+    }
+    int olen = lws_hdr_copy(wsi, origin, sizeof origin, WSI_TOKEN_ORIGIN);
+    lws_hdr_copy(wsi, host, sizeof host, WSI_TOKEN_HOST);
+    if (olen > 0 && !srv_origin_allowed(srv->cfg.origins, origin, host)) {
+        atomic_fetch_add(&srv->metrics.handshakes_rejected[SRV_REJECT_ORIGIN], 1);
+        lwsl_notice("refused WebSocket from origin %s\n", origin);
+        return 1;
+    }
+    return 0;
+}
+
+/* ---- connect / close ---------------------------------------------------------------------- */
+
+static void on_established(srv_server *srv, struct lws *wsi, ws_pss *pss)
+{
+    srv_session *s = srv_session_new(srv);
+    pss->s = s;
+    if (!s)
+        return; /* the writeable callback closes a session-less connection */
+    s->wsi = wsi;
+    lws_get_peer_simple(wsi, s->addr, sizeof s->addr);
+    srv_bucket_init(&s->bucket, srv->cfg.rate, srv->cfg.burst, s->t0_ns);
+    s->format_svc = PROTO_FORMAT_BINARY;
+    s->rate_svc = srv->cfg.fps;
+    s->state_svc = srv->cfg.state_hz;
+    lws_callback_on_writable(wsi);
+
+    if (srv->draining) {
+        send_bye(srv, s, PROTO_BYE_SHUTDOWN, "server shutting down");
+        return;
+    }
+    if (srv->nsessions >= srv->cfg.max_sessions) {
+        send_bye(srv, s, PROTO_BYE_SERVER_FULL, "server full");
+        return;
+    }
+    if (srv_ipmap_count(&srv->ipmap, s->addr) >= srv->cfg.max_per_ip) {
+        send_bye(srv, s, PROTO_BYE_IP_LIMIT, "too many sessions from this address");
+        return;
+    }
+    ctl_config cc;
+    ctl_config_default(&cc);
+    cc.fps = srv->cfg.fps;
+    cc.mode = srv->cfg.mode;
+    cc.seed = s->seed;
+    st_error err = {0, ""};
+    if (ctl_create(srv->cfg.model, &s->terr_live, &cc, &s->c, &err) != ST_OK) {
+        lwsl_err("session %s: controller: %s\n", s->sid, err.msg);
+        send_bye(srv, s, PROTO_BYE_INTERNAL, "controller failed to start");
+        return;
+    }
+    proto_hello h = {
+        .session = s->sid,
+        .server = srv->server_name,
+        .fps = srv->cfg.fps,
+        .wall_ms = s->t0_wall_ms,
+        .format = PROTO_FORMAT_BINARY,
+        .limits = srv->lim_info,
+        .terr = &s->terr,
+    };
+    for (int j = 0; j < SKEL_NJOINTS; j++)
+        h.joints[j] = skel_joint(j);
+    for (int i = 0; i < SKEL_NDOF; i++)
+        h.dofs[i] = skel_dof(i);
+    char *hello = malloc(PROTO_HELLO_MAX);
+    size_t n = hello ? proto_encode_hello(&h, hello, PROTO_HELLO_MAX) : 0;
+    if (!n || srv_session_queue(s, hello, n, 0) != 0) {
+        free(hello);
+        send_bye(srv, s, PROTO_BYE_INTERNAL, "cannot encode hello");
+        return;
+    }
+    free(hello);
+    list_add(srv, s);
+    srv_ipmap_add(&srv->ipmap, s->addr, 1);
+    s->counted_ip = 1;
+    atomic_fetch_add(&srv->metrics.sessions_started, 1);
+    srv_sim_add(srv->sim, s);
+}
+
+static void on_closed(srv_server *srv, ws_pss *pss)
+{
+    srv_session *s = pss->s;
+    if (!s)
+        return;
+    pss->s = NULL;
+    int reason = s->closing ? s->close_reason : SRV_CLOSE_CLIENT;
+    atomic_fetch_add(&srv->metrics.sessions_closed[reason], 1);
+    list_remove(srv, s);
+    if (s->counted_ip)
+        srv_ipmap_add(&srv->ipmap, s->addr, -1);
+    s->counted_ip = 0;
+    s->wsi = NULL;
+    if (s->on_worker) {
+        pthread_mutex_lock(&s->m);
+        s->closed = 1;
+        pthread_mutex_unlock(&s->m);
+        /* The worker frees the controller and hands the session back (SRV_EV_RELEASE). */
+    } else {
+        srv_session_free(s);
+    }
+    if (srv->draining && srv->nsessions == 0)
+        srv->finished = 1;
+}
+
+/* ---- flow control ------------------------------------------------------------------------- */
+
+/* Age of the oldest frame sent and not acked, or 0. */
+static uint64_t lag_ns(const srv_session *s, uint64_t now)
+{
+    if (!s->ua_len)
+        return 0;
+    uint64_t t = s->unacked[s->ua_head].ns;
+    return now > t ? now - t : 0;
+}
+
+static void note_sent(srv_session *s, uint32_t seq, uint64_t now)
+{
+    if (s->ua_len == SRV_UNACKED) {
+        /* Full: forget the newest record, the oldest is what the lag bound needs. */
+        s->ua_len--;
+    }
+    int i = (s->ua_head + s->ua_len) % SRV_UNACKED;
+    s->unacked[i].seq = seq;
+    s->unacked[i].ns = now;
+    s->ua_len++;
+    s->last_sent_seq = seq;
+}
+
+static void on_ack(srv_server *srv, srv_session *s, uint32_t frame, const proto_client_msg *m)
+{
+    if (s->last_sent_seq < 0 || (int64_t)frame > s->last_sent_seq) {
+        proto_error e;
+        proto_fail(&e, PROTO_E_BAD_VALUE, "frame", "ack for frame %u, newest sent is %lld",
+                   (unsigned)frame, (long long)s->last_sent_seq);
+        e.has_seq = m->has_seq;
+        e.seq = m->seq;
+        send_error(srv, s, &e);
+        return;
+    }
+    if ((int64_t)frame <= s->last_acked)
+        return;
+    s->last_acked = frame;
+    while (s->ua_len && s->unacked[s->ua_head].seq <= frame) {
+        s->ua_head = (s->ua_head + 1) % SRV_UNACKED;
+        s->ua_len--;
+    }
+}
+
+/* ---- client messages ---------------------------------------------------------------------- */
+
+static void apply_terrain(srv_server *srv, srv_session *s, const proto_client_msg *m)
+{
+    const proto_terrain_msg *t = &m->u.terrain;
+    terrain next;
+    if (t->op == PROTO_TERRAIN_ADD)
+        next = s->terr;
+    else
+        terrain_init_flat(&next);
+    for (int i = 0; i < t->count; i++) {
+        st_error err = {0, ""};
+        st_status st = terrain_add(&next, &t->features[i], &err);
+        if (st != ST_OK) {
+            proto_error e;
+            char field[32];
+            snprintf(field, sizeof field, "features/%d", i);
+            proto_fail(&e, st == ST_ERANGE && next.count < TERRAIN_MAX_FEATURES
+                               ? PROTO_E_OUT_OF_RANGE
+                               : PROTO_E_BAD_VALUE,
+                       field, "%s", err.msg);
+            e.has_seq = m->has_seq;
+            e.seq = m->seq;
+            send_error(srv, s, &e);
+            return;
+        }
+    }
+    s->terr = next;
+    pthread_mutex_lock(&s->m);
+    s->in.terr = next;
+    s->in.terrain = 1;
+    pthread_mutex_unlock(&s->m);
+}
+
+static void handle_message(srv_server *srv, srv_session *s, struct lws *wsi)
+{
+    uint64_t now = srv_clock_ns();
+    if (!srv_bucket_take(&s->bucket, now)) {
+        if (!s->rl_since_ns)
+            s->rl_since_ns = now;
+        if (now - s->rl_since_ns > RATE_STREAK_NS) {
+            send_bye(srv, s, PROTO_BYE_RATE_LIMITED, "message rate over the limit for 3 s");
+            return;
+        }
+        atomic_fetch_add(&srv->metrics.errors[PROTO_E_RATE_LIMITED], 1);
+        if (now - s->rl_last_error_ns >= 1000000000ull) {
+            s->rl_last_error_ns = now;
+            proto_error e;
+            proto_fail(&e, PROTO_E_RATE_LIMITED, NULL, "over %g messages/s: message dropped",
+                       srv->cfg.rate);
+            e.has_seq = 0;
+            char buf[PROTO_SMALL_MAX];
+            queue_text(s, buf, proto_encode_error(&e, 0, buf, sizeof buf));
+        }
+        return;
+    }
+    s->rl_since_ns = 0;
+
+    proto_client_msg m;
+    proto_error e;
+    proto_code rc;
+    if (s->rx_over) {
+        e.has_seq = 0;
+        rc = proto_fail(&e, PROTO_E_TOO_LARGE, NULL, "message of %zu bytes exceeds %zu",
+                        s->rx_total, srv->cfg.max_message);
+    } else {
+        rc = proto_decode(s->rx, s->rx_len, s->rx_binary, &srv->lim, &m, &e);
+    }
+    if (rc != PROTO_OK) {
+        send_error(srv, s, &e);
+        return;
+    }
+    s->last_msg_ns = now;
+    lws_validity_confirmed(wsi);
+    atomic_fetch_add_explicit(&srv->metrics.messages_in[m.type], 1, memory_order_relaxed);
+    switch (m.type) {
+    case PROTO_MSG_CONTROL:
+        pthread_mutex_lock(&s->m);
+        s->in.dir = 1;
+        s->in.use_heading = m.u.control.has_heading;
+        s->in.dx = m.u.control.dir[0];
+        s->in.dz = m.u.control.dir[1];
+        s->in.heading = m.u.control.heading;
+        if (m.u.control.has_speed)
+            s->speed = m.u.control.speed;
+        pthread_mutex_unlock(&s->m);
+        break;
+    case PROTO_MSG_TERRAIN:
+        if (m.u.terrain.op == PROTO_TERRAIN_ADD &&
+            s->terr.count + m.u.terrain.count > TERRAIN_MAX_FEATURES) {
+            proto_fail(&e, PROTO_E_BAD_VALUE, "features",
+                       "terrain would hold %d features, at most %d",
+                       s->terr.count + m.u.terrain.count, TERRAIN_MAX_FEATURES);
+            e.has_seq = m.has_seq;
+            e.seq = m.seq;
+            send_error(srv, s, &e);
+            break;
+        }
+        apply_terrain(srv, s, &m);
+        break;
+    case PROTO_MSG_RESET:
+        pthread_mutex_lock(&s->m);
+        s->in.reset = 1;
+        pthread_mutex_unlock(&s->m);
+        break;
+    case PROTO_MSG_SUBSCRIBE: {
+        const proto_subscribe *sub = &m.u.subscribe;
+        pthread_mutex_lock(&s->m);
+        if (!s->in.sub) {
+            /* Start from the worker's current settings, mirrored here. */
+            s->in.format = s->format_svc;
+            s->in.rate_hz = s->rate_svc;
+            s->in.state_hz = s->state_svc;
+        }
+        if (sub->has_format)
+            s->in.format = s->format_svc = sub->format;
+        if (sub->has_rate)
+            s->in.rate_hz = s->rate_svc = sub->rate_hz;
+        if (sub->has_state)
+            s->in.state_hz = s->state_svc = sub->state_hz;
+        s->in.sub = 1;
+        pthread_mutex_unlock(&s->m);
+        break;
+    }
+    case PROTO_MSG_ACK: on_ack(srv, s, m.u.ack_frame, &m); break;
+    case PROTO_MSG_PING: {
+        char buf[PROTO_SMALL_MAX];
+        double t = (double)(now - s->t0_ns) * 1e-9;
+        size_t n = proto_encode_pong(m.has_seq, m.seq, m.u.ping.has_client_t, m.u.ping.client_t,
+                                     t, wall_ms(), buf, sizeof buf);
+        queue_text(s, buf, n);
+        break;
+    }
+    case PROTO_MSG_COUNT: break;
+    }
+}
+
+static void on_receive(srv_server *srv, struct lws *wsi, srv_session *s, const void *in,
+                       size_t len)
+{
+    if (!s->rx_active) {
+        s->rx_active = 1;
+        s->rx_binary = lws_frame_is_binary(wsi);
+        s->rx_len = s->rx_total = 0;
+        s->rx_over = 0;
+    }
+    s->rx_total += len;
+    if (!s->rx_over) {
+        if (s->rx_len + len > srv->cfg.max_message) {
+            s->rx_over = 1; /* the rest of this message is read and discarded */
+        } else {
+            if (s->rx_len + len > s->rx_cap) {
+                size_t cap = s->rx_cap ? s->rx_cap : 256;
+                while (cap < s->rx_len + len)
+                    cap *= 2;
+                if (cap > srv->cfg.max_message)
+                    cap = srv->cfg.max_message;
+                unsigned char *b = realloc(s->rx, cap);
+                if (!b) {
+                    s->rx_over = 1;
+                    goto check_end;
+                }
+                s->rx = b;
+                s->rx_cap = cap;
+            }
+            memcpy(s->rx + s->rx_len, in, len);
+            s->rx_len += len;
+        }
+    }
+check_end:
+    if (lws_is_final_fragment(wsi) && !lws_remaining_packet_payload(wsi)) {
+        s->rx_active = 0;
+        if (!s->closing)
+            handle_message(srv, s, wsi);
+    }
+}
+
+/* ---- writing ------------------------------------------------------------------------------ */
+
+static int on_writeable(srv_server *srv, struct lws *wsi, srv_session *s)
+{
+    if (!s)
+        return -1;
+    if (s->close_now) {
+        proto_bye b = (proto_bye)s->close_reason;
+        const char *why = proto_bye_name(b);
+        lws_close_reason(wsi, (enum lws_close_status)proto_bye_close_code(b),
+                         (unsigned char *)why, strlen(why));
+        return -1;
+    }
+    if (s->oq_len) {
+        srv_outmsg m = s->outq[s->oq_head];
+        s->oq_head = (s->oq_head + 1) % SRV_OUTQ;
+        s->oq_len--;
+        int w = lws_write(wsi, m.buf + LWS_PRE, m.len, LWS_WRITE_TEXT);
+        free(m.buf);
+        if (w < (int)m.len)
+            return -1;
+        atomic_fetch_add_explicit(&srv->metrics.bytes_out, m.len, memory_order_relaxed);
+        if (m.bye)
+            s->close_now = 1;
+        lws_callback_on_writable(wsi);
+        return 0;
+    }
+    if (s->closing)
+        return 0;
+
+    uint64_t now = srv_clock_ns();
+    size_t len = 0;
+    int binary = 0, more = 0, is_frame = 0;
+    uint32_t seq = 0;
+    pthread_mutex_lock(&s->m);
+    if (s->state_new) {
+        len = s->state_len;
+        memcpy(s->sendbuf + LWS_PRE, s->state, len);
+        s->state_new = 0;
+    } else if (s->frame_new) {
+        s->frame_new = 0;
+        if (lag_ns(s, now) > ms_ns(srv->cfg.lag_soft_ms)) {
+            /* The client is behind on acks: withhold, and mark the gap for resync. */
+            s->frames_dropped++;
+            s->gap = 1;
+            atomic_fetch_add_explicit(&srv->metrics.frames_dropped_lag, 1, memory_order_relaxed);
+        } else {
+            len = s->frame_len;
+            binary = s->frame_binary;
+            seq = s->frame_seq;
+            memcpy(s->sendbuf + LWS_PRE, s->frame, len);
+            s->frames_sent++;
+            is_frame = 1;
+        }
+    }
+    more = s->state_new || s->frame_new;
+    pthread_mutex_unlock(&s->m);
+    if (len) {
+        int w = lws_write(wsi, s->sendbuf + LWS_PRE, len,
+                          binary ? LWS_WRITE_BINARY : LWS_WRITE_TEXT);
+        if (w < (int)len)
+            return -1;
+        atomic_fetch_add_explicit(&srv->metrics.bytes_out, len, memory_order_relaxed);
+        if (is_frame) {
+            note_sent(s, seq, now);
+            atomic_fetch_add_explicit(
+                &srv->metrics.frames_sent[binary ? PROTO_FORMAT_BINARY : PROTO_FORMAT_JSON], 1,
+                memory_order_relaxed);
+        }
+    }
+    if (more)
+        lws_callback_on_writable(wsi);
+    return 0;
+}
+
+/* ---- worker events, housekeeping, drain ---------------------------------------------------- */
+
+static void drain_events(srv_server *srv)
+{
+    const srv_event *ev;
+    size_t n = srv_sim_drain(srv->sim, &ev);
+    for (size_t i = 0; i < n; i++) {
+        srv_session *s = ev[i].s;
+        if (ev[i].kind == SRV_EV_RELEASE) {
+            srv_session_free(s);
+            continue;
+        }
+        pthread_mutex_lock(&s->m);
+        s->notify_queued = 0;
+        int failed = s->failed;
+        pthread_mutex_unlock(&s->m);
+        if (!s->wsi)
+            continue;
+        if (failed)
+            send_bye(srv, s, PROTO_BYE_INTERNAL, "controller failed");
+        lws_callback_on_writable(s->wsi);
+    }
+}
+
+void srv_ws_begin_drain(srv_server *srv)
+{
+    if (srv->draining)
+        return;
+    srv->draining = 1;
+    srv->drain_deadline_ns = srv_clock_ns() + ms_ns(srv->cfg.drain_ms);
+    for (srv_session *s = srv->sessions; s; s = s->next)
+        send_bye(srv, s, PROTO_BYE_SHUTDOWN, "server shutting down");
+    if (srv->nsessions == 0)
+        srv->finished = 1;
+}
+
+static void housekeeping(lws_sorted_usec_list_t *sul)
+{
+    srv_server *srv = lws_container_of(sul, srv_server, sul_house);
+    uint64_t now = srv_clock_ns();
+    uint64_t idle = (uint64_t)(srv->cfg.idle_timeout_s * 1e9);
+    uint64_t hard = ms_ns(srv->cfg.lag_soft_ms + srv->cfg.lag_hard_ms);
+    srv_session *next;
+    for (srv_session *s = srv->sessions; s; s = next) {
+        next = s->next;
+        if (s->closing)
+            continue;
+        uint64_t lag = lag_ns(s, now);
+        pthread_mutex_lock(&s->m);
+        s->lag_ms = (double)lag * 1e-6;
+        pthread_mutex_unlock(&s->m);
+        if (lag > hard)
+            send_bye(srv, s, PROTO_BYE_TOO_SLOW, "acks stayed behind the lag bound");
+        else if (now - s->last_msg_ns > idle)
+            send_bye(srv, s, PROTO_BYE_IDLE, "no client message within the idle timeout");
+    }
+    if (now - srv->load_at_ns >= 1000000000ull) {
+        uint64_t busy = srv_sim_busy_ns(srv->sim);
+        double span = (double)(now - srv->load_at_ns) * (double)srv_sim_threads(srv->sim);
+        srv->load = span > 0 ? (double)(busy - srv->load_busy_ns) / span : 0.0;
+        srv->load_at_ns = now;
+        srv->load_busy_ns = busy;
+    }
+    if (srv->draining && (srv->nsessions == 0 || now >= srv->drain_deadline_ns))
+        srv->finished = 1;
+    lws_sul_schedule(srv->ctx, 0, &srv->sul_house, housekeeping,
+                     srv->draining ? 10000 : HOUSE_PERIOD_US);
+}
+
+void srv_ws_start_housekeeping(srv_server *srv)
+{
+    srv->load_at_ns = srv_clock_ns();
+    lws_sul_schedule(srv->ctx, 0, &srv->sul_house, housekeeping, HOUSE_PERIOD_US);
+}
+
+/* ---- the callback ------------------------------------------------------------------------- */
+
+int srv_ws_callback(struct lws *wsi, enum lws_callback_reasons reason, void *user, void *in,
+                    size_t len)
+{
+    ws_pss *pss = user;
+    srv_server *srv = srv_from_wsi(wsi);
+    if (!srv)
+        return lws_callback_http_dummy(wsi, reason, user, in, len);
+    switch (reason) {
+    case LWS_CALLBACK_FILTER_PROTOCOL_CONNECTION: return filter_handshake(srv, wsi);
+    case LWS_CALLBACK_ESTABLISHED: on_established(srv, wsi, pss); return 0;
+    case LWS_CALLBACK_CLOSED: on_closed(srv, pss); return 0;
+    case LWS_CALLBACK_RECEIVE:
+        if (pss->s)
+            on_receive(srv, wsi, pss->s, in, len);
+        return 0;
+    case LWS_CALLBACK_SERVER_WRITEABLE: return on_writeable(srv, wsi, pss->s);
+    case LWS_CALLBACK_EVENT_WAIT_CANCELLED:
+        if (srv->sim)
+            drain_events(srv);
+        return 0;
+    default: break;
+    }
+    return 0;
+}
