@@ -4,20 +4,22 @@
  * non-finite numbers), top-level object, seq, type, unknown fields, then each field in the
  * order the spec lists it (presence, JSON type, finiteness, range), then cross-field rules.
  */
-#include <jansson.h>
 #include <math.h>
 #include <stdarg.h>
 #include <stdio.h>
 #include <string.h>
 
+#include <jansson.h>
+
 #include "proto_msg.h"
 #include "proto_scan.h"
 
 static const char *const code_names[PROTO_E_COUNT] = {
-    "ok",           "too_large",     "binary_message", "bad_utf8",     "too_deep",
-    "bad_json",     "duplicate_key", "not_finite",     "not_object",   "unknown_type",
-    "missing_field", "unknown_field", "wrong_type",    "out_of_range", "bad_value",
-    "rate_limited", "internal",
+    "ok",         "too_large",    "binary_message", "bad_utf8",
+    "too_deep",   "bad_json",     "duplicate_key",  "not_finite",
+    "not_object", "unknown_type", "missing_field",  "unknown_field",
+    "wrong_type", "out_of_range", "bad_value",      "rate_limited",
+    "internal",
 };
 
 static const char *const type_names[PROTO_MSG_COUNT] = {
@@ -70,14 +72,21 @@ proto_code proto_fail(proto_error *err, proto_code code, const char *field, cons
 static const char *json_kind(const json_t *v)
 {
     switch (json_typeof(v)) {
-    case JSON_OBJECT: return "object";
-    case JSON_ARRAY: return "array";
-    case JSON_STRING: return "string";
-    case JSON_INTEGER: return "integer";
-    case JSON_REAL: return "number";
+    case JSON_OBJECT:
+        return "object";
+    case JSON_ARRAY:
+        return "array";
+    case JSON_STRING:
+        return "string";
+    case JSON_INTEGER:
+        return "integer";
+    case JSON_REAL:
+        return "number";
     case JSON_TRUE:
-    case JSON_FALSE: return "boolean";
-    case JSON_NULL: return "null";
+    case JSON_FALSE:
+        return "boolean";
+    case JSON_NULL:
+        return "null";
     }
     return "?";
 }
@@ -121,8 +130,8 @@ static proto_code int_field(const json_t *v, const char *path, int required, lon
                           json_kind(v));
     long long x = (long long)json_integer_value(v);
     if (x < lo || x > hi)
-        return proto_fail(err, PROTO_E_OUT_OF_RANGE, path, "%s: %lld is outside [%lld, %lld]",
-                          path, x, lo, hi);
+        return proto_fail(err, PROTO_E_OUT_OF_RANGE, path, "%s: %lld is outside [%lld, %lld]", path,
+                          x, lo, hi);
     *out = x;
     return PROTO_OK;
 }
@@ -176,11 +185,11 @@ static proto_code only_fields(const json_t *obj, const char *prefix, const char 
     return PROTO_OK;
 }
 
-#define TRY(expr)                                                                                 \
-    do {                                                                                          \
-        proto_code rc_ = (expr);                                                                  \
-        if (rc_ != PROTO_OK)                                                                      \
-            return rc_;                                                                           \
+#define TRY(expr)                                                                                  \
+    do {                                                                                           \
+        proto_code rc_ = (expr);                                                                   \
+        if (rc_ != PROTO_OK)                                                                       \
+            return rc_;                                                                            \
     } while (0)
 
 /* ---- messages ------------------------------------------------------------------------------ */
@@ -212,7 +221,8 @@ static proto_code decode_control(const json_t *o, proto_control *c, proto_error 
     TRY(num_field(json_object_get(o, "speed"), "speed", 0, 0.0, PROTO_SPEED_MAX, &c->has_speed,
                   &c->speed, err));
     if (c->has_dir && c->has_heading)
-        return proto_fail(err, PROTO_E_BAD_VALUE, "heading", "control: give dir or heading, not both");
+        return proto_fail(err, PROTO_E_BAD_VALUE, "heading",
+                          "control: give dir or heading, not both");
     if (c->has_dir && hypot(c->dir[0], c->dir[1]) < PROTO_DIR_MIN_NORM)
         return proto_fail(err, PROTO_E_BAD_VALUE, "dir", "dir: zero vector");
     return PROTO_OK;
@@ -221,7 +231,7 @@ static proto_code decode_control(const json_t *o, proto_control *c, proto_error 
 static proto_code decode_feature(const json_t *f, int i, terrain_feature *out, proto_error *err)
 {
     static const char *const kinds[] = {"stairs", "box"};
-    static const char *const stairs_keys[] = {"kind", "x",     "z",    "heading", "rise", "run",
+    static const char *const stairs_keys[] = {"kind",  "x",     "z",    "heading", "rise", "run",
                                               "width", "count", "down", "landing", NULL};
     static const char *const box_keys[] = {"kind", "x", "z", "heading", "sx", "sz", "height", NULL};
     char pre[32], path[PROTO_FIELD_MAX];
@@ -247,8 +257,7 @@ static proto_code decode_feature(const json_t *f, int i, terrain_feature *out, p
                       PROTO_TERRAIN_HMAX, NULL, &s->heading, err));
         TRY(num_field(json_object_get(f, "rise"), P("rise"), 1, 0.05, 0.30, NULL, &s->rise, err));
         TRY(num_field(json_object_get(f, "run"), P("run"), 1, 0.15, 0.60, NULL, &s->run, err));
-        TRY(num_field(json_object_get(f, "width"), P("width"), 1, 0.3, 10.0, NULL, &s->width,
-                      err));
+        TRY(num_field(json_object_get(f, "width"), P("width"), 1, 0.3, 10.0, NULL, &s->width, err));
         long long count = 0;
         TRY(int_field(json_object_get(f, "count"), P("count"), 1, 1, TERRAIN_MAX_STEPS, NULL,
                       &count, err));
@@ -257,8 +266,8 @@ static proto_code decode_feature(const json_t *f, int i, terrain_feature *out, p
         if (!down)
             return proto_fail(err, PROTO_E_MISSING_FIELD, P("down"), "%s: required", path);
         if (!json_is_boolean(down))
-            return proto_fail(err, PROTO_E_WRONG_TYPE, P("down"),
-                              "%s: expected a boolean, got %s", path, json_kind(down));
+            return proto_fail(err, PROTO_E_WRONG_TYPE, P("down"), "%s: expected a boolean, got %s",
+                              path, json_kind(down));
         s->down = json_is_true(down);
         TRY(num_field(json_object_get(f, "landing"), P("landing"), 0, 0.0, 20.0, NULL, &s->landing,
                       err));
@@ -323,8 +332,8 @@ static proto_code decode_subscribe(const json_t *o, double fps, proto_subscribe 
     TRY(enum_field(json_object_get(o, "format"), "format", 0, formats, 2, &s->has_format, &fmt,
                    err));
     s->format = (proto_format)fmt;
-    TRY(num_field(json_object_get(o, "rate_hz"), "rate_hz", 0, 0.0, fps, &s->has_rate,
-                  &s->rate_hz, err));
+    TRY(num_field(json_object_get(o, "rate_hz"), "rate_hz", 0, 0.0, fps, &s->has_rate, &s->rate_hz,
+                  err));
     TRY(num_field(json_object_get(o, "state_hz"), "state_hz", 0, 0.0, PROTO_STATE_HZ_MAX,
                   &s->has_state, &s->state_hz, err));
     if (!s->has_format && !s->has_rate && !s->has_state)
@@ -361,9 +370,12 @@ static proto_code decode_object(const json_t *o, const proto_limits *lim, proto_
                           json_string_value(tv));
     m->type = (proto_msg_type)type;
     switch (m->type) {
-    case PROTO_MSG_CONTROL: return decode_control(o, &m->u.control, err);
-    case PROTO_MSG_TERRAIN: return decode_terrain(o, &m->u.terrain, err);
-    case PROTO_MSG_SUBSCRIBE: return decode_subscribe(o, lim->fps, &m->u.subscribe, err);
+    case PROTO_MSG_CONTROL:
+        return decode_control(o, &m->u.control, err);
+    case PROTO_MSG_TERRAIN:
+        return decode_terrain(o, &m->u.terrain, err);
+    case PROTO_MSG_SUBSCRIBE:
+        return decode_subscribe(o, lim->fps, &m->u.subscribe, err);
     case PROTO_MSG_RESET: {
         static const char *const keys[] = {"type", "seq", NULL};
         return only_fields(o, "", keys, err);
@@ -372,8 +384,7 @@ static proto_code decode_object(const json_t *o, const proto_limits *lim, proto_
         static const char *const keys[] = {"type", "seq", "frame", NULL};
         TRY(only_fields(o, "", keys, err));
         long long frame = 0;
-        TRY(int_field(json_object_get(o, "frame"), "frame", 1, 0, 4294967295LL, NULL, &frame,
-                      err));
+        TRY(int_field(json_object_get(o, "frame"), "frame", 1, 0, 4294967295LL, NULL, &frame, err));
         m->u.ack_frame = (uint32_t)frame;
         return PROTO_OK;
     }
@@ -383,7 +394,8 @@ static proto_code decode_object(const json_t *o, const proto_limits *lim, proto_
         return num_field(json_object_get(o, "client_t"), "client_t", 0, -1e300, 1e300,
                          &m->u.ping.has_client_t, &m->u.ping.client_t, err);
     }
-    case PROTO_MSG_COUNT: break;
+    case PROTO_MSG_COUNT:
+        break;
     }
     return proto_fail(err, PROTO_E_INTERNAL, NULL, "decoder: unhandled type");
 }
@@ -405,11 +417,10 @@ proto_code proto_decode(const void *buf, size_t len, int binary, const proto_lim
     proto_scan_result sc;
     proto_scan(buf, len, &sc);
     if (!sc.utf8_ok)
-        return proto_fail(err, PROTO_E_BAD_UTF8, NULL, "invalid UTF-8 at byte %zu",
-                          sc.utf8_bad_at);
+        return proto_fail(err, PROTO_E_BAD_UTF8, NULL, "invalid UTF-8 at byte %zu", sc.utf8_bad_at);
     if (sc.max_depth > lim->max_depth)
-        return proto_fail(err, PROTO_E_TOO_DEEP, NULL, "nesting depth %d exceeds %d",
-                          sc.max_depth, lim->max_depth);
+        return proto_fail(err, PROTO_E_TOO_DEEP, NULL, "nesting depth %d exceeds %d", sc.max_depth,
+                          lim->max_depth);
 
     json_error_t jerr;
     json_t *root = json_loadb(buf, len, JSON_REJECT_DUPLICATES | JSON_DECODE_ANY, &jerr);
@@ -427,8 +438,7 @@ proto_code proto_decode(const void *buf, size_t len, int binary, const proto_lim
                               "NaN and Infinity are not JSON numbers");
         if (jc == json_error_invalid_utf8)
             return proto_fail(err, PROTO_E_BAD_UTF8, NULL, "%s", jerr.text);
-        return proto_fail(err, PROTO_E_BAD_JSON, NULL, "%s at byte %d", jerr.text,
-                          jerr.position);
+        return proto_fail(err, PROTO_E_BAD_JSON, NULL, "%s at byte %d", jerr.text, jerr.position);
     }
     proto_code rc;
     if (!json_is_object(root))

@@ -3,10 +3,11 @@
  * small messages are printed directly. */
 #include "proto_encode.h"
 
-#include <jansson.h>
 #include <math.h>
 #include <stdio.h>
 #include <string.h>
+
+#include <jansson.h>
 
 #include "proto_version.h"
 #include "skel.h"
@@ -68,10 +69,11 @@ static json_t *skeleton_json(const proto_hello *h)
     }
     for (int i = 0; i < SKEL_NDOF; i++) {
         const skel_dof_desc *d = h->dofs[i];
-        json_array_append_new(
-            dofs, json_pack("{s:i,s:s,s:i,s:s,s:s,s:f,s:f}", "index", i, "name", d->name, "joint",
-                            d->joint, "kind", d->kind == SKEL_TRANSLATION ? "translation" : "rotation",
-                            "axis", axes[d->axis % 3], "min", d->lo, "max", d->hi));
+        json_array_append_new(dofs,
+                              json_pack("{s:i,s:s,s:i,s:s,s:s,s:f,s:f}", "index", i, "name",
+                                        d->name, "joint", d->joint, "kind",
+                                        d->kind == SKEL_TRANSLATION ? "translation" : "rotation",
+                                        "axis", axes[d->axis % 3], "min", d->lo, "max", d->hi));
     }
     return json_pack(
         "{s:s,s:i,s:i,s:{s:s,s:s,s:s},s:{s:s,s:s,s:s,s:s},s:{s:s,s:s,s:s},s:o,s:o}", "name",
@@ -112,13 +114,12 @@ size_t proto_encode_hello(const proto_hello *h, char *buf, size_t cap)
         l->ping_interval_s, "ping_timeout_s", l->ping_timeout_s, "ack_interval_ms",
         l->ack_interval_ms, "lag_soft_ms", l->lag_soft_ms, "lag_hard_ms", l->lag_hard_ms,
         "terrain_max_features", TERRAIN_MAX_FEATURES, "stairs_max_steps", TERRAIN_MAX_STEPS);
-    json_t *j = json_pack("{s:s,s:s,s:s,s:s,s:s,s:f,s:f,s:I,s:s,s:[ss],s:o,s:o,s:{s:o}}", "type",
-                          "hello", "protocol", PROTO_SUBPROTOCOL, "version",
-                          proto_version_string(), "server", h->server, "session", h->session,
-                          "fps", h->fps, "dt", 1.0 / h->fps, "wall_ms", (json_int_t)h->wall_ms,
-                          "format", h->format == PROTO_FORMAT_JSON ? "json" : "binary", "formats",
-                          "binary", "json", "skeleton", skeleton_json(h), "limits", limits,
-                          "terrain", "features", features);
+    json_t *j = json_pack(
+        "{s:s,s:s,s:s,s:s,s:s,s:f,s:f,s:I,s:s,s:[ss],s:o,s:o,s:{s:o}}", "type", "hello", "protocol",
+        PROTO_SUBPROTOCOL, "version", proto_version_string(), "server", h->server, "session",
+        h->session, "fps", h->fps, "dt", 1.0 / h->fps, "wall_ms", (json_int_t)h->wall_ms, "format",
+        h->format == PROTO_FORMAT_JSON ? "json" : "binary", "formats", "binary", "json", "skeleton",
+        skeleton_json(h), "limits", limits, "terrain", "features", features);
     return dump_into(j, buf, cap);
 }
 
@@ -160,10 +161,10 @@ size_t proto_encode_pong(int has_seq, uint32_t seq, int has_client_t, double cli
 
 size_t proto_encode_error(const proto_error *e, int fatal, char *buf, size_t cap)
 {
-    json_t *j = json_pack("{s:s,s:s,s:s,s:o,s:o,s:b}", "type", "error", "code",
-                          proto_code_name(e->code), "message", e->msg, "seq",
-                          e->has_seq ? json_integer(e->seq) : json_null(), "field",
-                          e->field[0] ? json_string(e->field) : json_null(), "fatal", fatal);
+    json_t *j =
+        json_pack("{s:s,s:s,s:s,s:o,s:o,s:b}", "type", "error", "code", proto_code_name(e->code),
+                  "message", e->msg, "seq", e->has_seq ? json_integer(e->seq) : json_null(),
+                  "field", e->field[0] ? json_string(e->field) : json_null(), "fatal", fatal);
     return dump_into(j, buf, cap);
 }
 
@@ -173,7 +174,8 @@ size_t proto_encode_bye(proto_bye reason, const char *message, int retry_after_m
     char retry[40] = "";
     if (retry_after_ms >= 0)
         snprintf(retry, sizeof retry, ",\"retry_after_ms\":%d", retry_after_ms);
-    int w = snprintf(buf, cap, "{\"type\":\"bye\",\"reason\":\"%s\",\"code\":%d,\"message\":\"%s\"%s}",
-                     proto_bye_name(reason), proto_bye_close_code(reason), message, retry);
+    int w =
+        snprintf(buf, cap, "{\"type\":\"bye\",\"reason\":\"%s\",\"code\":%d,\"message\":\"%s\"%s}",
+                 proto_bye_name(reason), proto_bye_close_code(reason), message, retry);
     return done(w, cap);
 }

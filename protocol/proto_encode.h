@@ -75,8 +75,8 @@ typedef enum proto_bye {
     PROTO_BYE_COUNT
 } proto_bye;
 
-const char *proto_bye_name(proto_bye b);   /* "shutdown", ...; "?" out of range */
-int proto_bye_close_code(proto_bye b);     /* 1001, ...; 1011 out of range */
+const char *proto_bye_name(proto_bye b); /* "shutdown", ...; "?" out of range */
+int proto_bye_close_code(proto_bye b);   /* 1001, ...; 1011 out of range */
 
 /* retry_after_ms < 0 leaves the field out. message must be plain ASCII. */
 size_t proto_encode_bye(proto_bye reason, const char *message, int retry_after_ms, char *buf,

@@ -54,7 +54,11 @@ typedef enum proto_msg_type {
 /* "control", ...; "?" out of range. */
 const char *proto_msg_type_name(proto_msg_type t);
 
-typedef enum proto_terrain_op { PROTO_TERRAIN_SET, PROTO_TERRAIN_ADD, PROTO_TERRAIN_CLEAR } proto_terrain_op;
+typedef enum proto_terrain_op {
+    PROTO_TERRAIN_SET,
+    PROTO_TERRAIN_ADD,
+    PROTO_TERRAIN_CLEAR
+} proto_terrain_op;
 typedef enum proto_format { PROTO_FORMAT_BINARY = 0, PROTO_FORMAT_JSON = 1 } proto_format;
 
 typedef struct proto_control {
@@ -101,13 +105,13 @@ typedef struct proto_limits {
 } proto_limits;
 
 /* Documented value ranges, shared by the decoder and the tests. */
-#define PROTO_DIR_MAX       1000.0
-#define PROTO_DIR_MIN_NORM  1e-6
-#define PROTO_HEADING_MAX   10000.0
-#define PROTO_SPEED_MAX     3.0
-#define PROTO_COORD_MAX     1000.0
-#define PROTO_TERRAIN_HMAX  100.0
-#define PROTO_STATE_HZ_MAX  10.0
+#define PROTO_DIR_MAX      1000.0
+#define PROTO_DIR_MIN_NORM 1e-6
+#define PROTO_HEADING_MAX  10000.0
+#define PROTO_SPEED_MAX    3.0
+#define PROTO_COORD_MAX    1000.0
+#define PROTO_TERRAIN_HMAX 100.0
+#define PROTO_STATE_HZ_MAX 10.0
 
 enum { PROTO_FIELD_MAX = 64, PROTO_MSG_MAX = 160 };
 

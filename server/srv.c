@@ -56,8 +56,7 @@ st_status srv_config_check(const srv_config *c, st_error *err)
     if (c->threads < 1 || c->threads > 64)
         return st_fail(err, ST_ERANGE, 0, "--threads %d: outside 1..64", c->threads);
     if (c->max_sessions < 1 || c->max_sessions > 100000)
-        return st_fail(err, ST_ERANGE, 0, "--max-sessions %d: outside 1..100000",
-                       c->max_sessions);
+        return st_fail(err, ST_ERANGE, 0, "--max-sessions %d: outside 1..100000", c->max_sessions);
     if (c->max_per_ip < 1)
         return st_fail(err, ST_ERANGE, 0, "--max-per-ip %d: must be at least 1", c->max_per_ip);
     if (c->max_message < 256 || c->max_message > 1048576)
@@ -89,7 +88,7 @@ st_status srv_config_check(const srv_config *c, st_error *err)
 
 /* ---- the running server ------------------------------------------------------------------- */
 
-static srv_server *the_server;        /* for the callbacks and the signal handler */
+static srv_server *the_server; /* for the callbacks and the signal handler */
 static volatile sig_atomic_t stop_signal;
 
 srv_server *srv_from_wsi(struct lws *wsi)

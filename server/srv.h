@@ -15,14 +15,14 @@
 #include "status.h"
 
 typedef struct srv_config {
-    const char *host;   /* listen address, "127.0.0.1" */
-    int port;           /* 8080; 0 picks a free port (printed on stdout) */
-    const char *web;    /* directory served at "/", or NULL for none */
+    const char *host;        /* listen address, "127.0.0.1" */
+    int port;                /* 8080; 0 picks a free port (printed on stdout) */
+    const char *web;         /* directory served at "/", or NULL for none */
     const gpdm_model *model; /* shared read-only model, or NULL (then mode IPM_ONLY) */
     ctl_mode mode;
-    double fps;         /* 36..120 */
-    int threads;        /* simulation worker threads, >= 1 */
-    int max_sessions;   /* global */
+    double fps;       /* 36..120 */
+    int threads;      /* simulation worker threads, >= 1 */
+    int max_sessions; /* global */
     int max_per_ip;
     size_t max_message; /* bytes per client message */
     int max_depth;      /* JSON nesting */
@@ -30,10 +30,10 @@ typedef struct srv_config {
     double idle_timeout_s;
     double ping_interval_s; /* WebSocket ping after this much silence; hang up at twice it */
     int ack_interval_ms, lag_soft_ms, lag_hard_ms;
-    double state_hz;    /* default state message rate */
-    const char *origins; /* comma-separated allowlist, "*" = any, NULL = same host only */
-    int drain_ms;       /* how long shutdown waits for close handshakes */
-    int verbose;        /* lws log level: 0 errors only, 1 + warnings/notices */
+    double state_hz;       /* default state message rate */
+    const char *origins;   /* comma-separated allowlist, "*" = any, NULL = same host only */
+    int drain_ms;          /* how long shutdown waits for close handshakes */
+    int verbose;           /* lws log level: 0 errors only, 1 + warnings/notices */
     const char *port_file; /* if set, the bound port is written there once listening */
     const char *version;   /* for hello.server and the Server header: "stride/<version>" */
 } srv_config;

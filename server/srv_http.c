@@ -63,8 +63,8 @@ static int on_http(srv_server *srv, struct lws *wsi, http_pss *pss)
     } else if (strcmp(uri, "/readyz") == 0) {
         int ok = srv_http_ready(srv);
         status = ok ? HTTP_STATUS_OK : HTTP_STATUS_SERVICE_UNAVAILABLE;
-        body = dup_text(ok ? "ready\n"
-                        : srv->draining ? "draining\n"
+        body = dup_text(ok                                        ? "ready\n"
+                        : srv->draining                           ? "draining\n"
                         : srv->nsessions >= srv->cfg.max_sessions ? "full\n"
                                                                   : "overloaded\n",
                         &len);
@@ -114,8 +114,8 @@ int srv_http_callback(struct lws *wsi, enum lws_callback_reasons reason, void *u
     case LWS_CALLBACK_HTTP_WRITEABLE: {
         if (!pss || !pss->body)
             break;
-        int w = lws_write(wsi, (unsigned char *)pss->body + LWS_PRE, pss->len,
-                          LWS_WRITE_HTTP_FINAL);
+        int w =
+            lws_write(wsi, (unsigned char *)pss->body + LWS_PRE, pss->len, LWS_WRITE_HTTP_FINAL);
         free(pss->body);
         pss->body = NULL;
         if (w < (int)pss->len)
@@ -131,7 +131,8 @@ int srv_http_callback(struct lws *wsi, enum lws_callback_reasons reason, void *u
             pss->body = NULL;
         }
         break;
-    default: break;
+    default:
+        break;
     }
     return lws_callback_http_dummy(wsi, reason, user, in, len);
 }

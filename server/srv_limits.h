@@ -24,7 +24,7 @@ typedef struct srv_ipmap {
     struct srv_ipslot {
         char addr[64];
         int count; /* 0 = free; -1 = tombstone */
-    } *slots;
+    } * slots;
     size_t cap;
 } srv_ipmap;
 

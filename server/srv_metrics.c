@@ -99,8 +99,8 @@ static void process_metrics(out *o, double start_time_s)
         if (fgets(line, sizeof line, f)) {
             const char *p = strrchr(line, ')'); /* comm may contain spaces */
             unsigned long ut = 0, st = 0;
-            if (p && sscanf(p + 2, "%*c %*d %*d %*d %*d %*d %*u %*u %*u %*u %*u %lu %lu", &ut,
-                            &st) == 2)
+            if (p &&
+                sscanf(p + 2, "%*c %*d %*d %*d %*d %*d %*u %*u %*u %*u %*u %lu %lu", &ut, &st) == 2)
                 cpu = (double)(ut + st) / (double)sysconf(_SC_CLK_TCK);
         }
         fclose(f);
@@ -135,8 +135,8 @@ static void process_metrics(out *o, double start_time_s)
 size_t srv_metrics_render(const srv_metrics *m, const srv_gauges *g, char *buf, size_t cap)
 {
     static const char *const close_names[SRV_CLOSE_REASONS] = {
-        "shutdown", "server_full", "ip_limit", "too_slow", "idle", "rate_limited", "internal",
-        "client",
+        "shutdown", "server_full",  "ip_limit", "too_slow",
+        "idle",     "rate_limited", "internal", "client",
     };
     static const char *const reject_names[SRV_REJECT_REASONS] = {"origin", "path", "subprotocol"};
     out o = {buf, cap, 0, 0};
@@ -187,8 +187,7 @@ size_t srv_metrics_render(const srv_metrics *m, const srv_gauges *g, char *buf, 
     emit(&o, "stride_tick_overruns_total %llu\n", (unsigned long long)ld(&m->tick_overruns));
     hist(&o, "stride_tick_lateness_seconds", "Delay between a step's due time and its start.",
          &m->tick_lateness);
-    hist(&o, "stride_synthesis_seconds", "Time of one controller step (ctl_step).",
-         &m->synthesis);
+    hist(&o, "stride_synthesis_seconds", "Time of one controller step (ctl_step).", &m->synthesis);
     family(&o, "stride_worker_threads", "gauge", "Simulation worker threads.");
     emit(&o, "stride_worker_threads %d\n", g->workers);
     family(&o, "stride_worker_load_ratio", "gauge",

@@ -48,7 +48,7 @@ void srv_metrics_init(srv_metrics *m);
 /* Gauges the server knows at scrape time. */
 typedef struct srv_gauges {
     int sessions, max_sessions, workers, draining, ready;
-    double fps, load; /* load: fraction of worker time spent stepping, last second */
+    double fps, load;    /* load: fraction of worker time spent stepping, last second */
     double start_time_s; /* Unix seconds */
 } srv_gauges;
 

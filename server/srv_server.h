@@ -5,8 +5,9 @@
 #ifndef SERVER_SRV_SERVER_H
 #define SERVER_SRV_SERVER_H
 
-#include <libwebsockets.h>
 #include <stdint.h>
+
+#include <libwebsockets.h>
 
 #include "proto_encode.h"
 #include "proto_msg.h"

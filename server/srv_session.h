@@ -9,9 +9,10 @@
 #ifndef SERVER_SRV_SESSION_H
 #define SERVER_SRV_SESSION_H
 
-#include <libwebsockets.h>
 #include <pthread.h>
 #include <stdint.h>
+
+#include <libwebsockets.h>
 
 #include "ctl.h"
 #include "proto_encode.h"
@@ -69,7 +70,7 @@ typedef struct srv_session {
     srv_bucket bucket;
     uint64_t rl_since_ns, rl_last_error_ns; /* rate-limit streak, last rate_limited error */
     uint64_t last_msg_ns;                   /* last valid message (idle timeout) */
-    terrain terr; /* what the client has set, for terrain "add" */
+    terrain terr;                           /* what the client has set, for terrain "add" */
     struct {
         uint32_t seq;
         uint64_t ns;
@@ -102,7 +103,7 @@ typedef struct srv_session {
     ctl *c;
     terrain terr_live; /* the controller points at this */
     uint64_t n;        /* next step index = next frame seq */
-    uint64_t grid_ns; /* origin of the step grid (t0, moved on by skipped overruns) */
+    uint64_t grid_ns;  /* origin of the step grid (t0, moved on by skipped overruns) */
     uint64_t due_ns;
     int heap_i;
     proto_format format;

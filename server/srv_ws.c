@@ -277,9 +277,9 @@ static void apply_terrain(srv_server *srv, srv_session *s, const proto_client_ms
             proto_error e;
             char field[32];
             snprintf(field, sizeof field, "features/%d", i);
-            proto_fail(&e, st == ST_ERANGE && next.count < TERRAIN_MAX_FEATURES
-                               ? PROTO_E_OUT_OF_RANGE
-                               : PROTO_E_BAD_VALUE,
+            proto_fail(&e,
+                       st == ST_ERANGE && next.count < TERRAIN_MAX_FEATURES ? PROTO_E_OUT_OF_RANGE
+                                                                            : PROTO_E_BAD_VALUE,
                        field, "%s", err.msg);
             e.has_seq = m->has_seq;
             e.seq = m->seq;
@@ -384,21 +384,23 @@ static void handle_message(srv_server *srv, srv_session *s, struct lws *wsi)
         pthread_mutex_unlock(&s->m);
         break;
     }
-    case PROTO_MSG_ACK: on_ack(srv, s, m.u.ack_frame, &m); break;
+    case PROTO_MSG_ACK:
+        on_ack(srv, s, m.u.ack_frame, &m);
+        break;
     case PROTO_MSG_PING: {
         char buf[PROTO_SMALL_MAX];
         double t = (double)(now - s->t0_ns) * 1e-9;
-        size_t n = proto_encode_pong(m.has_seq, m.seq, m.u.ping.has_client_t, m.u.ping.client_t,
-                                     t, wall_ms(), buf, sizeof buf);
+        size_t n = proto_encode_pong(m.has_seq, m.seq, m.u.ping.has_client_t, m.u.ping.client_t, t,
+                                     wall_ms(), buf, sizeof buf);
         queue_text(s, buf, n);
         break;
     }
-    case PROTO_MSG_COUNT: break;
+    case PROTO_MSG_COUNT:
+        break;
     }
 }
 
-static void on_receive(srv_server *srv, struct lws *wsi, srv_session *s, const void *in,
-                       size_t len)
+static void on_receive(srv_server *srv, struct lws *wsi, srv_session *s, const void *in, size_t len)
 {
     if (!s->rx_active) {
         s->rx_active = 1;
@@ -446,8 +448,8 @@ static int on_writeable(srv_server *srv, struct lws *wsi, srv_session *s)
     if (s->close_now) {
         proto_bye b = (proto_bye)s->close_reason;
         const char *why = proto_bye_name(b);
-        lws_close_reason(wsi, (enum lws_close_status)proto_bye_close_code(b),
-                         (unsigned char *)why, strlen(why));
+        lws_close_reason(wsi, (enum lws_close_status)proto_bye_close_code(b), (unsigned char *)why,
+                         strlen(why));
         return -1;
     }
     if (s->oq_len) {
@@ -495,8 +497,8 @@ static int on_writeable(srv_server *srv, struct lws *wsi, srv_session *s)
     more = s->state_new || s->frame_new;
     pthread_mutex_unlock(&s->m);
     if (len) {
-        int w = lws_write(wsi, s->sendbuf + LWS_PRE, len,
-                          binary ? LWS_WRITE_BINARY : LWS_WRITE_TEXT);
+        int w =
+            lws_write(wsi, s->sendbuf + LWS_PRE, len, binary ? LWS_WRITE_BINARY : LWS_WRITE_TEXT);
         if (w < (int)len)
             return -1;
         atomic_fetch_add_explicit(&srv->metrics.bytes_out, len, memory_order_relaxed);
@@ -597,19 +599,26 @@ int srv_ws_callback(struct lws *wsi, enum lws_callback_reasons reason, void *use
     if (!srv)
         return lws_callback_http_dummy(wsi, reason, user, in, len);
     switch (reason) {
-    case LWS_CALLBACK_FILTER_PROTOCOL_CONNECTION: return filter_handshake(srv, wsi);
-    case LWS_CALLBACK_ESTABLISHED: on_established(srv, wsi, pss); return 0;
-    case LWS_CALLBACK_CLOSED: on_closed(srv, pss); return 0;
+    case LWS_CALLBACK_FILTER_PROTOCOL_CONNECTION:
+        return filter_handshake(srv, wsi);
+    case LWS_CALLBACK_ESTABLISHED:
+        on_established(srv, wsi, pss);
+        return 0;
+    case LWS_CALLBACK_CLOSED:
+        on_closed(srv, pss);
+        return 0;
     case LWS_CALLBACK_RECEIVE:
         if (pss->s)
             on_receive(srv, wsi, pss->s, in, len);
         return 0;
-    case LWS_CALLBACK_SERVER_WRITEABLE: return on_writeable(srv, wsi, pss->s);
+    case LWS_CALLBACK_SERVER_WRITEABLE:
+        return on_writeable(srv, wsi, pss->s);
     case LWS_CALLBACK_EVENT_WAIT_CANCELLED:
         if (srv->sim)
             drain_events(srv);
         return 0;
-    default: break;
+    default:
+        break;
     }
     return 0;
 }

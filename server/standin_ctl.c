@@ -22,7 +22,7 @@
 
 #define PI_ 3.14159265358979323846
 
-enum { STANDIN_SPEED_CM = 110 };       /* 1.1 m/s */
+enum { STANDIN_SPEED_CM = 110 };         /* 1.1 m/s */
 static const double standin_cycle = 1.1; /* s per two steps */
 static const double standin_turn = 1.6;  /* rad/s */
 static const double standin_pelvis = 0.83;
@@ -42,8 +42,8 @@ void ctl_config_default(ctl_config *cfg)
     cfg->seed = 0;
 }
 
-st_status ctl_create(const gpdm_model *model, const terrain *terr, const ctl_config *cfg,
-                     ctl **out, st_error *err)
+st_status ctl_create(const gpdm_model *model, const terrain *terr, const ctl_config *cfg, ctl **out,
+                     st_error *err)
 {
     (void)model;
     if (!cfg || !out)
@@ -131,17 +131,17 @@ st_status ctl_step(ctl *c, ctl_frame *out)
     q[SKEL_ROOT_ROLL] = 0.03 * sin(w);
     /* Legs: flexion is negative forward (Rx turns -Y toward -Z for positive angles). */
     double swing = 0.45;
-    q[6] = -swing * sin(w);                       /* hip l */
-    q[9] = 0.6 * fmax(0.0, sin(w - 0.5 * PI_));   /* knee l, bent in its swing */
-    q[10] = 0.2 * sin(w);                         /* ankle l */
-    q[12] = swing * sin(w);                       /* hip r */
-    q[15] = 0.6 * fmax(0.0, sin(w + 0.5 * PI_));  /* knee r */
-    q[16] = -0.2 * sin(w);                        /* ankle r */
-    q[18] = 0.05;                                 /* spine flex */
-    q[20] = -0.1 * sin(w);                        /* spine twist, against the pelvis */
-    q[23] = 0.35 * sin(w);                        /* shoulder l, against the left leg */
+    q[6] = -swing * sin(w);                      /* hip l */
+    q[9] = 0.6 * fmax(0.0, sin(w - 0.5 * PI_));  /* knee l, bent in its swing */
+    q[10] = 0.2 * sin(w);                        /* ankle l */
+    q[12] = swing * sin(w);                      /* hip r */
+    q[15] = 0.6 * fmax(0.0, sin(w + 0.5 * PI_)); /* knee r */
+    q[16] = -0.2 * sin(w);                       /* ankle r */
+    q[18] = 0.05;                                /* spine flex */
+    q[20] = -0.1 * sin(w);                       /* spine twist, against the pelvis */
+    q[23] = 0.35 * sin(w);                       /* shoulder l, against the left leg */
     q[24] = 0.1;
-    q[26] = -0.3;                                 /* elbow l */
+    q[26] = -0.3; /* elbow l */
     q[27] = -0.35 * sin(w);
     q[28] = -0.1;
     q[30] = -0.3;

@@ -152,8 +152,8 @@ void skel_fk(const double dof[SKEL_NDOF], skel_pose *out)
             const double *pr = out->rot[jd->parent];
             const double *o = jd->offset;
             for (int i = 0; i < 3; i++)
-                out->pos[j][i] = out->pos[jd->parent][i] + pr[3 * i] * o[0] +
-                                 pr[3 * i + 1] * o[1] + pr[3 * i + 2] * o[2];
+                out->pos[j][i] = out->pos[jd->parent][i] + pr[3 * i] * o[0] + pr[3 * i + 1] * o[1] +
+                                 pr[3 * i + 2] * o[2];
             mat_mul(pr, r, out->rot[j]);
         }
     }

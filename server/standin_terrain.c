@@ -58,8 +58,7 @@ st_status terrain_add(terrain *t, const terrain_feature *f, st_error *err)
 }
 
 /* (x, z) in a feature's frame: u along its heading, v to its side. */
-static void local_uv(double x, double z, double ox, double oz, double heading, double *u,
-                     double *v)
+static void local_uv(double x, double z, double ox, double oz, double heading, double *u, double *v)
 {
     double dx = x - ox, dz = z - oz, s = sin(heading), c = cos(heading);
     *u = dx * s + dz * c;
