@@ -6,8 +6,9 @@ ABUILD ?= build/asan
 MODEL  ?= data/models/default.gpdm
 HOST   ?= 127.0.0.1
 PORT   ?= 8080
+FUZZ_SECONDS ?= 600
 
-.PHONY: all setup build run test asan format format-check tidy clean
+.PHONY: all setup build run test asan fuzz format format-check tidy clean
 
 all: build
 
@@ -40,6 +41,11 @@ asan:
 	@cmake --build $(ABUILD) -j $(JOBS)
 	@cd $(ABUILD) && ASAN_OPTIONS=detect_leaks=1:abort_on_error=1 \
 	  UBSAN_OPTIONS=print_stacktrace=1:halt_on_error=1 ctest --output-on-failure -j $(JOBS) -L unit
+
+# A long fuzzing run of every libFuzzer target (the suite runs each for 40 s), in build/fuzz.
+fuzz:
+	@tools/setup.sh --test
+	@FUZZ_SECONDS=$(FUZZ_SECONDS) tests/sh/fuzz.sh - .
 
 format:
 	@git ls-files '*.c' '*.h' | xargs clang-format -i
