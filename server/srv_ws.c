@@ -52,6 +52,16 @@ static void send_error(srv_server *srv, srv_session *s, const proto_error *e)
     queue_text(s, buf, proto_encode_error(e, 0, buf, sizeof buf));
 }
 
+/* Drops the newest queued reply when the queue is full, for a message that matters more. */
+static void make_room(srv_session *s)
+{
+    if (s->oq_len >= SRV_OUTQ) {
+        srv_outmsg *m = &s->outq[(s->oq_head + s->oq_len - 1) % SRV_OUTQ];
+        free(m->buf);
+        s->oq_len--;
+    }
+}
+
 /* Queues bye and closes after it. Frames stop at once. */
 static void send_bye(srv_server *srv, srv_session *s, proto_bye reason, const char *message)
 {
@@ -63,12 +73,7 @@ static void send_bye(srv_server *srv, srv_session *s, proto_bye reason, const ch
                     ? RETRY_AFTER_MS
                     : -1;
     size_t n = proto_encode_bye(reason, message, retry, buf, sizeof buf);
-    if (s->oq_len >= SRV_OUTQ) {
-        /* Make room: the bye matters more than a pending error or pong. */
-        srv_outmsg *m = &s->outq[(s->oq_head + s->oq_len - 1) % SRV_OUTQ];
-        free(m->buf);
-        s->oq_len--;
-    }
+    make_room(s); /* the bye matters more than a pending error or pong */
     if (srv_session_queue(s, buf, n, 1) != 0)
         s->close_now = 1; /* no memory even for the bye: close with the code only */
     s->closing = 1;
@@ -312,6 +317,9 @@ static void handle_message(srv_server *srv, srv_session *s, struct lws *wsi)
                        srv->cfg.rate);
             e.has_seq = 0;
             char buf[PROTO_SMALL_MAX];
+            /* A flood fills the queue with replies to the accepted messages; the one error
+             * that explains the drops must not be the reply that is lost. */
+            make_room(s);
             queue_text(s, buf, proto_encode_error(&e, 0, buf, sizeof buf));
         }
         return;
