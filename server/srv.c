@@ -253,6 +253,7 @@ st_status srv_run(const srv_config *cfg, st_error *err)
     }
     uint64_t t_destroy = srv_clock_ns();
     lws_sul_cancel(&srv->sul_house);
+    srv_sim_detach(srv->sim);
     lws_context_destroy(srv->ctx); /* CLOSED for every remaining connection */
     srv->ctx = NULL;
     srv_sim_stop(srv->sim);

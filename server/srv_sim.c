@@ -51,6 +51,7 @@ struct srv_sim {
     pthread_mutex_t om; /* outbox */
     srv_event *out, *spare;
     size_t nout, capout, capspare;
+    int detached; /* under om: the lws context is going away, wake it no more */
 };
 
 /* ---- min-heap by due_ns ---------------------------------------------------------------- */
@@ -162,9 +163,20 @@ static void flush_events(srv_worker *w)
         memcpy(sim->out + sim->nout, w->local, n * sizeof *w->local);
     }
     sim->nout += n;
+    /* Under om, so that srv_sim_detach() returning means no worker touches the context. */
+    if (!sim->detached)
+        lws_cancel_service(sim->srv->ctx);
     pthread_mutex_unlock(&sim->om);
     w->nlocal = 0;
-    lws_cancel_service(sim->srv->ctx);
+}
+
+void srv_sim_detach(srv_sim *sim)
+{
+    if (!sim)
+        return;
+    pthread_mutex_lock(&sim->om);
+    sim->detached = 1;
+    pthread_mutex_unlock(&sim->om);
 }
 
 size_t srv_sim_drain(srv_sim *sim, const srv_event **events)

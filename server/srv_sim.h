@@ -42,6 +42,10 @@ int srv_sim_alive(srv_sim *sim, uint64_t now_ns, uint64_t max_age_ns);
 uint64_t srv_sim_busy_ns(srv_sim *sim);
 int srv_sim_threads(const srv_sim *sim);
 
+/* Workers stop waking the service thread (lws_cancel_service); call before
+ * lws_context_destroy, which they would otherwise race with. Events still queue. */
+void srv_sim_detach(srv_sim *sim);
+
 /* Stops and joins the workers, then frees every session they still hold or handed back
  * (after the lws context is destroyed, so no connection refers to them). */
 void srv_sim_stop(srv_sim *sim);
