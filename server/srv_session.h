@@ -69,6 +69,7 @@ typedef struct srv_session {
     int rx_active, rx_binary, rx_over;
     srv_bucket bucket;
     uint64_t rl_since_ns, rl_last_error_ns; /* rate-limit streak, last rate_limited error */
+    uint64_t rl_last_drop_ns;               /* last message dropped by the rate limit */
     uint64_t last_msg_ns;                   /* last valid message (idle timeout) */
     terrain terr;                           /* what the client has set, for terrain "add" */
     struct {

@@ -303,8 +303,11 @@ static void handle_message(srv_server *srv, srv_session *s, struct lws *wsi)
 {
     uint64_t now = srv_clock_ns();
     if (!srv_bucket_take(&s->bucket, now)) {
-        if (!s->rl_since_ns)
+        /* A streak of drops ends only after a second without one: the messages a flood gets
+         * through as the bucket refills must not restart it. */
+        if (!s->rl_since_ns || now - s->rl_last_drop_ns > 1000000000ull)
             s->rl_since_ns = now;
+        s->rl_last_drop_ns = now;
         if (now - s->rl_since_ns > RATE_STREAK_NS) {
             send_bye(srv, s, PROTO_BYE_RATE_LIMITED, "message rate over the limit for 3 s");
             return;
@@ -324,7 +327,6 @@ static void handle_message(srv_server *srv, srv_session *s, struct lws *wsi)
         }
         return;
     }
-    s->rl_since_ns = 0;
 
     proto_client_msg m;
     proto_error e;
