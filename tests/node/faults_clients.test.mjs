@@ -42,8 +42,9 @@ async function noObserverClosed(obs) {
 
 test('clients that vanish without a close (RST, FIN) are cleaned up, observers unaffected', async () => {
   const srv = await startServer([]);
+  let obs;
   try {
-    const obs = await observers(srv.url, 8);
+    obs = await observers(srv.url, 8);
     await sleep(500);
     const fds0 = srv.fds();
     const t0 = nowMs();
@@ -65,6 +66,7 @@ test('clients that vanish without a close (RST, FIN) are cleaned up, observers u
     await noObserverClosed(obs);
     await obs.close();
   } finally {
+    await obs?.worker.terminate();
     const r = await srv.stop();
     assert.equal(r.code, 0, `server exit ${JSON.stringify(r)}: ${srv.stderr()}`);
   }
@@ -72,8 +74,9 @@ test('clients that vanish without a close (RST, FIN) are cleaned up, observers u
 
 test('clients that stop reading are closed by the lag policy, observers unaffected', async () => {
   const srv = await startServer([]);
+  let obs;
   try {
-    const obs = await observers(srv.url, 10);
+    obs = await observers(srv.url, 10);
     await sleep(1000);
     const t0 = nowMs();
     await sleep(1500);
@@ -106,6 +109,7 @@ test('clients that stop reading are closed by the lag policy, observers unaffect
     await noObserverClosed(obs);
     await obs.close();
   } finally {
+    await obs?.worker.terminate();
     const r = await srv.stop();
     assert.equal(r.code, 0, `server exit ${JSON.stringify(r)}: ${srv.stderr()}`);
   }
@@ -113,8 +117,9 @@ test('clients that stop reading are closed by the lag policy, observers unaffect
 
 test('a message flood is rate limited with error replies, then closed; observers unaffected', async () => {
   const srv = await startServer([]);
+  let obs;
   try {
-    const obs = await observers(srv.url, 8);
+    obs = await observers(srv.url, 8);
     await sleep(500);
     const t0 = nowMs();
     // One burst of 1000 pings: the bucket (burst 120, 60/s) lets about 120 through, the rest
@@ -170,6 +175,7 @@ test('a message flood is rate limited with error replies, then closed; observers
     await obs.close();
     await f.close();
   } finally {
+    await obs?.worker.terminate();
     const r = await srv.stop();
     assert.equal(r.code, 0, `server exit ${JSON.stringify(r)}: ${srv.stderr()}`);
   }
