@@ -6,6 +6,7 @@
 #include <stdlib.h>
 #include <string.h>
 
+#include "proto_version.h"
 #include "srv_clock.h"
 #include "srv_server.h"
 #include "srv_sim.h"
@@ -96,12 +97,43 @@ static int on_http(srv_server *srv, struct lws *wsi, http_pss *pss)
     return respond(wsi, pss, status, type, body, len);
 }
 
+/* 1 if the upgrade request offers the pose.v1 subprotocol among its comma-separated list. */
+static int offers_pose(struct lws *wsi)
+{
+    char list[256] = "";
+    if (lws_hdr_copy(wsi, list, sizeof list, WSI_TOKEN_PROTOCOL) <= 0)
+        return 0;
+    size_t want = strlen(PROTO_SUBPROTOCOL);
+    for (const char *p = list; *p;) {
+        p += strspn(p, ", \t");
+        size_t n = strcspn(p, ", \t");
+        if (n == want && strncmp(p, PROTO_SUBPROTOCOL, n) == 0)
+            return 1;
+        p += n;
+    }
+    return 0;
+}
+
 int srv_http_callback(struct lws *wsi, enum lws_callback_reasons reason, void *user, void *in,
                       size_t len)
 {
     http_pss *pss = user;
     srv_server *srv = srv_from_wsi(wsi);
     switch (reason) {
+    case LWS_CALLBACK_HTTP_CONFIRM_UPGRADE:
+        /* Refuse here, while an HTTP answer is still possible: 403 (PROTOCOL.md 1). Later
+         * refusals make lws hang up without a response, which a proxy in front counts as a
+         * failed replica and takes out of its pool. */
+        if (!srv || !in || strcmp((const char *)in, "websocket") != 0)
+            break;
+        if (!offers_pose(wsi)) {
+            atomic_fetch_add(&srv->metrics.handshakes_rejected[SRV_REJECT_SUBPROTOCOL], 1);
+        } else if (!srv_ws_refuse_handshake(srv, wsi)) {
+            return 0;
+        }
+        if (lws_return_http_status(wsi, HTTP_STATUS_FORBIDDEN, NULL))
+            return -1;
+        return 1;
     case LWS_CALLBACK_FILTER_PROTOCOL_CONNECTION:
         /* A WebSocket upgrade without Sec-WebSocket-Protocol lands here: refuse it. */
         if (srv)

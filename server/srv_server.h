@@ -47,6 +47,10 @@ int srv_ws_callback(struct lws *wsi, enum lws_callback_reasons reason, void *use
 int srv_http_callback(struct lws *wsi, enum lws_callback_reasons reason, void *user, void *in,
                       size_t len);
 
+/* srv_ws.c: 1 (and counted in the metrics) if a WebSocket upgrade must be refused for its
+ * path or Origin, else 0. */
+int srv_ws_refuse_handshake(srv_server *srv, struct lws *wsi);
+
 /* srv_ws.c: starts the drain (bye to everyone) and the periodic housekeeping. */
 void srv_ws_begin_drain(srv_server *srv);
 void srv_ws_start_housekeeping(srv_server *srv);

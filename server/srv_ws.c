@@ -111,7 +111,7 @@ static void list_remove(srv_server *srv, srv_session *s)
 
 /* ---- handshake ---------------------------------------------------------------------------- */
 
-static int filter_handshake(srv_server *srv, struct lws *wsi)
+int srv_ws_refuse_handshake(srv_server *srv, struct lws *wsi)
 {
     char uri[256] = "", origin[256] = "", host[256] = "";
     lws_hdr_copy(wsi, uri, sizeof uri, WSI_TOKEN_GET_URI);
@@ -610,7 +610,7 @@ int srv_ws_callback(struct lws *wsi, enum lws_callback_reasons reason, void *use
         return lws_callback_http_dummy(wsi, reason, user, in, len);
     switch (reason) {
     case LWS_CALLBACK_FILTER_PROTOCOL_CONNECTION:
-        return filter_handshake(srv, wsi);
+        return srv_ws_refuse_handshake(srv, wsi);
     case LWS_CALLBACK_ESTABLISHED:
         on_established(srv, wsi, pss);
         return 0;
