@@ -185,15 +185,15 @@ test('handshakes the daemon refuses never become sessions', async () => {
       const r = new RawWs(srv.port, opts);
       const res = await r.upgradedP.then(() => 'upgraded', (e) => e.message);
       r.destroy();
-      // PROTOCOL.md 1 promises HTTP 403; lws 4.1.6 drops the connection instead (no response).
-      assert.notEqual(res, 'upgraded', `${name}: upgraded`);
+      // PROTOCOL.md 1: HTTP 403, no 101 (an answer, not a hang-up: see srv_http.c).
+      assert.equal(res, 'HTTP 403', `${name}: ${res}`);
       console.log(`# ${name}: refused (${res})`);
     }
     const same = new RawWs(srv.port, { extraHeaders: `Origin: http://127.0.0.1:${srv.port}\r\n` });
     await same.upgradedP;
     same.destroy();
     const m = await srv.metrics();
-    assert.equal(m.get('stride_handshakes_rejected_total{reason="subprotocol"}'), 1);
+    assert.equal(m.get('stride_handshakes_rejected_total{reason="subprotocol"}'), 2);
     assert.equal(m.get('stride_handshakes_rejected_total{reason="origin"}'), 1);
     assert.equal(m.get('stride_handshakes_rejected_total{reason="path"}'), 1);
   });

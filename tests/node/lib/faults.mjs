@@ -232,7 +232,7 @@ export class Observers {
       this.worker.once('error', reject);
       this.worker.on('message', (m) => {
         if (m.ready) resolve();
-        else if (m.error) reject(new Error(m.error));
+        else if (m.id === undefined && m.error) reject(new Error(m.error));
         else { this.pending.get(m.id)?.(m); this.pending.delete(m.id); }
       });
     });
@@ -241,8 +241,15 @@ export class Observers {
     const id = ++this.seq;
     return new Promise((r) => { this.pending.set(id, r); this.worker.postMessage({ id, cmd }); });
   }
-  // { clients: [{ times, seqs, closed }] } so far.
+  // { clients: [{ times, seqs, closed, frames, session }] } so far.
   collect() { return this.request('collect'); }
+  // Connects one more client; resolves { index, session }.
+  async add(headers) {
+    const id = ++this.seq;
+    const r = await new Promise((res) => { this.pending.set(id, res); this.worker.postMessage({ id, cmd: 'add', headers }); });
+    if (r.error) throw new Error(r.error);
+    return r;
+  }
   async close() { const r = await this.request('close'); await this.worker.terminate(); return r; }
 }
 
