@@ -34,13 +34,17 @@ test:
 	@cmake --build $(TBUILD) -j $(JOBS)
 	@cd $(TBUILD) && ctest --output-on-failure -j $(JOBS)
 
-# The unit tests under AddressSanitizer + UndefinedBehaviorSanitizer.
+# The unit and integration tests under AddressSanitizer + UndefinedBehaviorSanitizer (with
+# LeakSanitizer): the daemon the node tests start is the sanitized build, so a leak or an
+# error in it fails the test that ran it. Timing and memory figures are not judged there
+# (STRIDE_SANITIZED). The fuzz test is left out: its targets carry the sanitizers already.
 asan:
 	@tools/setup.sh --test
 	@cmake -S . -B $(ABUILD) -DCMAKE_BUILD_TYPE=Debug -DSTRIDE_SANITIZE=address,undefined >/dev/null
 	@cmake --build $(ABUILD) -j $(JOBS)
-	@cd $(ABUILD) && ASAN_OPTIONS=detect_leaks=1:abort_on_error=1 \
-	  UBSAN_OPTIONS=print_stacktrace=1:halt_on_error=1 ctest --output-on-failure -j $(JOBS) -L unit
+	@cd $(ABUILD) && STRIDE_SANITIZED=1 ASAN_OPTIONS=detect_leaks=1:abort_on_error=1 \
+	  UBSAN_OPTIONS=print_stacktrace=1:halt_on_error=1 \
+	  ctest --output-on-failure -j $(JOBS) -L 'unit|integration' -E '^sh\.fuzz$$'
 
 # A long fuzzing run of every libFuzzer target (the suite runs each for 40 s), in build/fuzz.
 fuzz:

@@ -6,7 +6,7 @@
 // gaps of hundreds of milliseconds for everyone.
 import test from 'node:test';
 import assert from 'node:assert/strict';
-import { startServer, connectPose, sleep, until, fmt, nowMs, Observers, frameTiming } from './lib/faults.mjs';
+import { startServer, connectPose, sleep, until, fmt, nowMs, Observers, frameTiming, perfOk } from './lib/faults.mjs';
 
 const PERIOD_MS = 1000 / 36;
 
@@ -22,11 +22,11 @@ function report(what, s) {
 
 function assertUnaffected(what, s) {
   report(what, s);
-  assert.ok(s.max < 500, `${what}: an observer waited ${fmt(s.max)} ms for a frame`);
-  assert.ok(s.p99 < 4 * PERIOD_MS, `${what}: observer p99 gap ${fmt(s.p99)} ms`);
-  assert.ok(Math.abs(s.p50 - PERIOD_MS) < 5, `${what}: observer median gap ${fmt(s.p50)} ms`);
-  assert.ok(s.delivered > 0.9, `${what}: observers got ${fmt(100 * s.delivered)} % of frames`);
-  assert.ok(s.seqGaps <= 0.03 * s.n, `${what}: ${s.seqGaps} seq discontinuities in ${s.n} frames`);
+  perfOk(s.max < 500, `${what}: an observer waited ${fmt(s.max)} ms for a frame`);
+  perfOk(s.p99 < 4 * PERIOD_MS, `${what}: observer p99 gap ${fmt(s.p99)} ms`);
+  perfOk(Math.abs(s.p50 - PERIOD_MS) < 5, `${what}: observer median gap ${fmt(s.p50)} ms`);
+  perfOk(s.delivered > 0.9, `${what}: observers got ${fmt(100 * s.delivered)} % of frames`);
+  perfOk(s.seqGaps <= 0.03 * s.n, `${what}: ${s.seqGaps} seq discontinuities in ${s.n} frames`);
 }
 
 async function observers(url, n) {
@@ -72,7 +72,7 @@ test('clients that vanish without a close (RST, FIN) are cleaned up, observers u
   }
 });
 
-test('clients that stop reading are closed by the lag policy, observers unaffected', async () => {
+test('clients that stop reading are closed by the lag policy, a hiccup is resumed, observers unaffected', async () => {
   const srv = await startServer([]);
   let obs;
   try {
@@ -88,12 +88,25 @@ test('clients that stop reading are closed by the lag policy, observers unaffect
       c.ws._socket.pause();
       slow.push(c);
     }
+    // These only hiccup: 1.5 s without reading (a GC pause, a busy tab), then they catch up.
+    // The server withholds their frames meanwhile and must resume them, with resync.
+    const hiccup = await Promise.all([0, 1, 2].map(() => connectPose(srv.url)));
+    await sleep(300);
+    for (const c of hiccup) c.ws._socket.pause();
+    await sleep(1500);
+    for (const c of hiccup) c.ws._socket.resume();
     // lag_soft 500 ms + lag_hard 5000 ms: closed about 5.5 s after their first frame.
     await until(async () => (await srv.metrics()).get('stride_sessions_closed_total{reason="too_slow"}') === 5, 9000, '5 too_slow closes');
     const tClosed = nowMs() - t1;
     const t2 = nowMs();
     const m = await srv.metrics();
-    assert.equal(m.get('stride_sessions'), 10);
+    assert.equal(m.get('stride_sessions'), 13);
+    for (const c of hiccup) {
+      assert.equal(c.closed, null, 'a client that only hiccuped was closed');
+      assert.ok(c.resyncs >= 1, 'no resync frame after the hiccup');
+      assert.ok(c.frames > 150, `a client that hiccuped got only ${c.frames} frames`);
+    }
+    console.log(`# 1.5 s hiccups: kept, resumed with resync; ${hiccup.map((c) => c.seqGaps).join('/')} seq gaps`);
     for (const c of slow) c.ws._socket.resume();
     await Promise.all(slow.map((c) => c.closedP));
     for (const c of slow) {
@@ -108,6 +121,7 @@ test('clients that stop reading are closed by the lag policy, observers unaffect
     assertUnaffected('while 5 clients stalled', await observe(obs, t1, t2));
     await noObserverClosed(obs);
     await obs.close();
+    await Promise.all(hiccup.map((c) => c.close()));
   } finally {
     await obs?.worker.terminate();
     const r = await srv.stop();

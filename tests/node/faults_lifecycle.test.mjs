@@ -3,7 +3,7 @@
 // process exits 0 within a second).
 import test from 'node:test';
 import assert from 'node:assert/strict';
-import { startServer, connectPose, PoseClient, sleep, until, fmt, nowMs, procStatus } from './lib/faults.mjs';
+import { startServer, connectPose, PoseClient, sleep, until, fmt, nowMs, procStatus, perfOk } from './lib/faults.mjs';
 
 // total connect/close cycles over `lanes` concurrent connections. Every third closes cleanly
 // right after hello, every third after its first frame, every third vanishes with a TCP reset.
@@ -47,7 +47,7 @@ test('a storm of 1000 connect/close cycles: memory and descriptors return to bas
     assert.equal(m.get('stride_sessions_started_total'), 1200);
     assert.equal(m.get('stride_sessions_closed_total{reason="client"}'), 1200);
     assert.equal(srv.fds(), fds0, 'descriptors leaked');
-    assert.ok(after - base < Math.max(1024, 0.1 * base), `RSS grew by ${after - base} kB over 1000 sessions`);
+    perfOk(after - base < Math.max(1024, 0.1 * base), `RSS grew by ${after - base} kB over 1000 sessions`);
     // And it still serves.
     const c = await connectPose(srv.url);
     await until(() => c.frames >= 10, 3000, 'frames after the storm');
@@ -97,7 +97,7 @@ test('SIGTERM under load: every client gets bye and close 1001, exit 0 within a 
       `late clients: ${late.map((c) => c.closed?.code ?? 'open').join(',')}`);
     assert.equal(r.code, 0, srv.stderr());
     assert.equal(r.signal, null);
-    assert.ok(exitMs < 1000, `exit took ${fmt(exitMs, 0)} ms`);
+    perfOk(exitMs < 1000, `exit took ${fmt(exitMs, 0)} ms`);
     for (const c of clients) {
       assert.equal(c.closed?.code, 1001, `a client saw close ${c.closed?.code}`);
       assert.deepEqual(c.byType('bye').map((b) => [b.reason, b.code]), [['shutdown', 1001]]);

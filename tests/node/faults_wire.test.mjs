@@ -8,7 +8,7 @@ import test from 'node:test';
 import assert from 'node:assert/strict';
 import {
   startServer, connectPose, rawConnect, RawWs, OP, wsFrame, sleep, until, fmt, nowMs,
-  Observers, frameTiming, httpStatus,
+  Observers, frameTiming, httpStatus, perfOk,
 } from './lib/faults.mjs';
 
 const PERIOD_MS = 1000 / 36;
@@ -25,8 +25,9 @@ async function withServer(args, fn) {
     const t1 = nowMs();
     const s = frameTiming((await obs.collect()).clients, t0, t1, PERIOD_MS);
     console.log(`# observers: ${s.n} gaps, p50 ${fmt(s.p50)} ms, p99 ${fmt(s.p99)} ms, max ${fmt(s.max)} ms, seq discontinuities ${s.seqGaps}`);
-    assert.ok(s.max < 500 && s.seqGaps <= 0.03 * s.n, 'observers were disturbed');
-    assert.ok((await obs.collect()).clients.every((c) => !c.closed), 'an observer was closed');
+    perfOk(s.max < 500 && s.seqGaps <= 0.03 * s.n, 'observers were disturbed');
+    const closed = (await obs.collect()).clients.filter((c) => c.closed).map((c) => `${c.closed.code} ${c.closed.reason}`);
+    assert.deepEqual(closed, [], 'an observer was closed');
     assert.equal(await httpStatus(`${srv.http}/healthz`), 200);
     await obs.close();
   } finally {
@@ -159,7 +160,7 @@ test('oversize messages get too_large and are discarded without buffering them',
     assert.ok(r.json('pong').some((p) => p.seq === 99), 'the session did not survive');
     assert.equal(r.closeCode, 1000);
     console.log(`# 8193 B and 16 MiB messages: too_large x2, server RSS ${rss0} -> ${rss1} kB`);
-    assert.ok(rss1 - rss0 < 4096, `RSS grew by ${rss1 - rss0} kB for a discarded 16 MiB message`);
+    perfOk(rss1 - rss0 < 4096, `RSS grew by ${rss1 - rss0} kB for a discarded 16 MiB message`);
 
     // A frame header announcing 2^40 bytes: the connection cannot make progress and is closed
     // by the lag bound (no acks can arrive inside a frame), not held open forever.
@@ -222,7 +223,7 @@ test('slow HTTP headers (slowloris) are cut off and do not slow anyone else', as
     const c = await connectPose(srv.url);
     const connectMs = nowMs() - tc;
     await until(() => c.frames >= 36, 3000, 'a second of frames for a new client');
-    assert.ok(connectMs < 1000, `a normal client needed ${fmt(connectMs)} ms to get hello`);
+    perfOk(connectMs < 1000, `a normal client needed ${fmt(connectMs)} ms to get hello`);
     assert.equal(await httpStatus(`${srv.http}/readyz`), 200);
     // lws drops connections whose headers are not complete after 10 s (timeout_secs_ah_idle).
     await until(() => socks.every((s) => s.ended), 20000, 'every slow connection to be closed');

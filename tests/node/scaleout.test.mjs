@@ -11,7 +11,7 @@ import { copyFileSync, mkdirSync, mkdtempSync, rmSync, writeFileSync, existsSync
 import net from 'node:net';
 import os from 'node:os';
 import path from 'node:path';
-import { ROOT, startServer, connectPose, sleep, until, fmt, nowMs, httpGet, frameTiming, Observers } from './lib/faults.mjs';
+import { ROOT, startServer, connectPose, sleep, until, fmt, nowMs, httpGet, frameTiming, Observers, perfOk } from './lib/faults.mjs';
 
 const PERIOD_MS = 1000 / 36;
 
@@ -133,9 +133,9 @@ test('two replicas behind the project nginx.conf: spread, failover, reconnect, n
     console.log(`# kill -9 replica A: its ${nA} clients cut within ${fmt(tCut, 0)} ms (codes ${[...new Set(onA.map((c) => c.closed.code))]}), ` +
       `all back on B with new sessions ${fmt(tBack, 0)} ms after the kill; B's ${onB.length} streams across the kill: ` +
       `p50 ${fmt(across.p50)} ms, p99 ${fmt(across.p99)} ms, max gap ${fmt(across.max)} ms, seq discontinuities ${across.seqGaps}`);
-    assert.ok(across.max < 500, `a stream on B stalled for ${fmt(across.max)} ms`);
-    assert.ok(across.seqGaps <= 0.02 * across.n, `${across.seqGaps} seq gaps on B`);
-    assert.ok(across.delivered > 0.9, `B's clients got ${fmt(100 * across.delivered)} % of their frames`);
+    perfOk(across.max < 500, `a stream on B stalled for ${fmt(across.max)} ms`);
+    perfOk(across.seqGaps <= 0.02 * across.n, `${across.seqGaps} seq gaps on B`);
+    perfOk(across.delivered > 0.9, `B's clients got ${fmt(100 * across.delivered)} % of their frames`);
   } finally {
     await Promise.all(again.map((c) => c.close()));
     if (obs) await obs.close();

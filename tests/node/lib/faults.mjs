@@ -9,12 +9,22 @@ import http from 'node:http';
 import net from 'node:net';
 import path from 'node:path';
 import crypto from 'node:crypto';
+import assert from 'node:assert/strict';
 import { Worker } from 'node:worker_threads';
 import WebSocket from 'ws';
 
 export const ROOT = process.env.STRIDE_ROOT || path.resolve(new URL('../../..', import.meta.url).pathname);
 export const BIN = process.env.STRIDE_BIN || path.join(ROOT, 'build/dev/stride');
 export const sleep = (ms) => new Promise((r) => setTimeout(r, ms));
+// `make asan` sets STRIDE_SANITIZED=1: the daemon is an ASan/UBSan build, several times slower
+// and holding freed memory in quarantine, so timing and memory figures are printed but not
+// judged; everything functional (codes, counts, descriptors, clean exit, no leak) still is.
+export const SANITIZED = !!process.env.STRIDE_SANITIZED;
+export function perfOk(cond, msg) {
+  if (cond) return;
+  if (SANITIZED) console.log(`# not judged under sanitizers: ${msg}`);
+  else throw new assert.AssertionError({ message: msg, actual: false, expected: true, operator: '==' });
+}
 // Wall-clock milliseconds with sub-ms resolution, comparable across worker threads.
 export const nowMs = () => performance.timeOrigin + performance.now();
 
@@ -133,8 +143,12 @@ export const fmt = (x, d = 1) => (Number.isFinite(x) ? x.toFixed(d) : String(x))
 
 // ---- a light pose.v1 client -----------------------------------------------------------------
 
-// Decodes binary frames' seq only (the tests here care about timing and continuity), records
-// arrival times, answers with acks every 8 frames, keeps text messages. ack=false never acks.
+// Decodes binary frames' seq and flags only (the tests here care about timing and continuity),
+// records arrival times, keeps text messages. Acks like the viewer (web/net.js): every 8
+// frames, plus a trailing ack 50 ms after the last unacked frame, so that a client the server
+// withholds frames from for lag (PROTOCOL.md 5) always sends the ack that resumes it: with
+// acks only every 8 frames, the up to 7 frames received after the last ack would never be
+// acked once frames stop, and the session would be closed as too slow. ack=false never acks.
 export class PoseClient {
   constructor(url, { ack = true, protocol = 'pose.v1', headers, record = true } = {}) {
     this.url = url;
@@ -156,6 +170,7 @@ export class PoseClient {
       this.ws.once('unexpected-response', (req, res) => reject(new Error(`HTTP ${res.statusCode}`)));
     });
     this.closedP = new Promise((r) => this.ws.on('close', (code, reason) => {
+      clearTimeout(this.ackTimer);
       this.closed = { code, reason: reason.toString(), at: nowMs() };
       r(this.closed);
     }));
@@ -167,19 +182,30 @@ export class PoseClient {
     if (!isBinary) {
       const m = JSON.parse(data.toString());
       if (m.type === 'hello') this.hello = m;
-      if (m.type === 'frame') this.onFrame(m.seq, at);
+      if (m.type === 'frame') this.onFrame(m.seq, m.flags, at);
       else if (m.type !== 'state') this.messages.push({ ...m, _at: at });
       return;
     }
     if (data.length < 20 || data[0] !== 0x50 || data[1] !== 0x46) throw new Error('bad binary frame');
-    this.onFrame(data.readUInt32LE(4), at);
+    this.onFrame(data.readUInt32LE(4), data.readUInt16LE(18), at);
   }
-  onFrame(seq, at) {
+  onFrame(seq, flags, at) {
     if (this.lastSeq >= 0 && seq !== this.lastSeq + 1) this.seqGaps++;
     this.lastSeq = seq;
     this.frames++;
+    if (flags & 4) this.resyncs = (this.resyncs || 0) + 1;
     if (this.record) { this.seqs.push(seq); this.times.push(at); }
-    if (this.ackOn && (this.frames % 8 === 0 || this.frames === 1)) this.send({ type: 'ack', frame: seq });
+    if (!this.ackOn) return;
+    if (this.frames % 8 === 0 || this.frames === 1) this.ackNow();
+    else if (!this.ackTimer) this.ackTimer = setTimeout(() => this.ackNow(), 50);
+  }
+  ackNow() {
+    clearTimeout(this.ackTimer);
+    this.ackTimer = null;
+    if (this.lastSeq > this.ackedSeq || this.ackedSeq === undefined) {
+      this.ackedSeq = this.lastSeq;
+      this.send({ type: 'ack', frame: this.lastSeq });
+    }
   }
   send(obj) {
     if (this.ws.readyState === WebSocket.OPEN) this.ws.send(typeof obj === 'string' || Buffer.isBuffer(obj) ? obj : JSON.stringify(obj));
