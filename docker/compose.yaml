@@ -6,6 +6,11 @@ services:
       context: ..
       dockerfile: docker/Dockerfile
     image: stride:latest
+    # The Dockerfile's CMD plus: one simulation thread per replica (its CPU limit), and no
+    # per-address cap in the daemon, since every session arrives from nginx's address
+    # (nginx.conf limits connections per client address instead).
+    command: ["--host", "0.0.0.0", "--port", "8080", "--model", "/opt/stride/models/default.gpdm",
+              "--web", "/opt/stride/web", "--threads", "1", "--max-per-ip", "1024"]
     deploy:
       replicas: 3
       resources:
@@ -20,8 +25,11 @@ services:
 
   nginx:
     image: nginx:1.22
+    # nginx resolves the service name to the replicas' addresses once, at start: wait until
+    # they are healthy, and restart nginx after scaling (`docker compose restart nginx`).
     depends_on:
-      - stride
+      stride:
+        condition: service_healthy
     ports:
       - "8080:80"
     volumes:

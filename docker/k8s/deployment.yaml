@@ -21,8 +21,12 @@ spec:
         - name: stride
           image: stride:latest
           imagePullPolicy: IfNotPresent
+          # --threads matches the CPU limit (the default would be the node's CPU count);
+          # --max-per-ip is lifted because every session arrives from the ingress' address
+          # (the ingress limits connections per client address instead).
           args: ["--host", "0.0.0.0", "--port", "8080",
-                 "--model", "/opt/stride/models/default.gpdm", "--web", "/opt/stride/web"]
+                 "--model", "/opt/stride/models/default.gpdm", "--web", "/opt/stride/web",
+                 "--threads", "2", "--max-per-ip", "1024"]
           ports:
             - {name: http, containerPort: 8080}
           env:

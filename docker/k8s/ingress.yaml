@@ -1,6 +1,7 @@
 # ingress-nginx: WebSocket upgrade is automatic; the default 60 s proxy timeouts would cut
-# quiet pose streams, so raise them. Hashing on the session query parameter keeps a
-# reconnecting client on the same pod while it lives (sessions are cheap to restart anyway).
+# quiet pose streams, so raise them. No affinity: a reconnect starts a new session anyway
+# (the daemon has no session resume), so plain balancing spreads best. Connections per client
+# address are capped here, since the pods see only the ingress' address.
 apiVersion: networking.k8s.io/v1
 kind: Ingress
 metadata:
@@ -9,7 +10,7 @@ metadata:
     nginx.ingress.kubernetes.io/proxy-read-timeout: "3600"
     nginx.ingress.kubernetes.io/proxy-send-timeout: "3600"
     nginx.ingress.kubernetes.io/proxy-connect-timeout: "5"
-    nginx.ingress.kubernetes.io/upstream-hash-by: "$remote_addr"
+    nginx.ingress.kubernetes.io/limit-connections: "64"
 spec:
   ingressClassName: nginx
   rules:

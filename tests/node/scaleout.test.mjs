@@ -136,6 +136,17 @@ test('two replicas behind the project nginx.conf: spread, failover, reconnect, n
     perfOk(across.max < 500, `a stream on B stalled for ${fmt(across.max)} ms`);
     perfOk(across.seqGaps <= 0.02 * across.n, `${across.seqGaps} seq gaps on B`);
     perfOk(across.delivered > 0.9, `B's clients got ${fmt(100 * across.delivered)} % of their frames`);
+
+    // nginx caps connections per client address at 64 (limit_conn): 20 are open, so 44 more
+    // get through and the next one is answered 429.
+    const more = [];
+    try {
+      for (let i = 0; i < 44; i++) more.push(await connectPose(lb.url));
+      const over = await connectPose(lb.url).then((c) => { more.push(c); return 'upgraded'; }, (e) => e.message);
+      assert.equal(over, 'HTTP 429', 'the 65th connection from one address');
+    } finally {
+      await Promise.all(more.map((c) => c.close()));
+    }
   } finally {
     await Promise.all(again.map((c) => c.close()));
     if (obs) await obs.close();
