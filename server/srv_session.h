@@ -24,8 +24,9 @@
 struct srv_server;
 
 enum {
-    SRV_OUTQ = 32,     /* queued text messages (hello, error, pong, bye) */
-    SRV_UNACKED = 128, /* frames sent and not yet acked, remembered for the lag bound */
+    SRV_OUTQ = 32,       /* queued text messages (hello, error, pong, bye) */
+    SRV_UNACKED = 128,   /* frames sent and not yet acked, remembered for the lag bound */
+    SRV_FRAME_SLOTS = 3, /* unsent frames held per session (two periods of jitter) */
 };
 
 typedef struct srv_outmsg {
@@ -85,10 +86,16 @@ typedef struct srv_session {
     pthread_mutex_t m;
     int closed; /* the connection is gone; the worker releases the session */
     srv_inputs in;
-    unsigned char frame[PROTO_FRAME_JSON_MAX]; /* newest unsent frame, encoded */
-    size_t frame_len;
-    int frame_new, frame_binary;
-    uint32_t frame_seq;
+    /* Unsent frames, encoded: at most SRV_FRAME_SLOTS, fq[fq_head] the oldest. When full, a
+     * new frame replaces the newest unsent one (latest wins): the client always gets the
+     * newest pose, and the slots absorb two periods of scheduling jitter on a busy host. */
+    struct srv_frame_slot {
+        unsigned char buf[PROTO_FRAME_JSON_MAX];
+        size_t len;
+        int binary;
+        uint32_t seq;
+    } fq[SRV_FRAME_SLOTS];
+    int fq_head, fq_len;
     char state[PROTO_STATE_MAX];
     size_t state_len;
     int state_new;

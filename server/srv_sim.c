@@ -295,24 +295,28 @@ static int step_session(srv_worker *w, srv_session *s, uint64_t now)
         notify = 1;
     }
     if (send) {
-        if (s->frame_new) {
-            /* The previous frame never left: latest wins, the old one is dropped. */
+        struct srv_frame_slot *slot;
+        if (s->fq_len == SRV_FRAME_SLOTS) {
+            /* Both slots unsent: latest wins, the newest unsent frame is replaced. */
+            slot = &s->fq[(s->fq_head + s->fq_len - 1) % SRV_FRAME_SLOTS];
             s->frames_dropped++;
             atomic_fetch_add_explicit(&mt->frames_dropped_unsent, 1, memory_order_relaxed);
             s->gap = 1;
+        } else {
+            slot = &s->fq[(s->fq_head + s->fq_len) % SRV_FRAME_SLOTS];
+            s->fq_len++;
         }
         if (s->gap)
             pf.flags |= PROTO_FLAG_RESYNC;
         s->gap = 0;
         if (s->format == PROTO_FORMAT_JSON) {
-            s->frame_len = proto_frame_encode_json(&pf, (char *)s->frame, sizeof s->frame);
-            s->frame_binary = 0;
+            slot->len = proto_frame_encode_json(&pf, (char *)slot->buf, sizeof slot->buf);
+            slot->binary = 0;
         } else {
-            s->frame_len = proto_frame_encode_binary(&pf, s->frame, sizeof s->frame);
-            s->frame_binary = 1;
+            slot->len = proto_frame_encode_binary(&pf, slot->buf, sizeof slot->buf);
+            slot->binary = 1;
         }
-        s->frame_seq = pf.seq;
-        s->frame_new = s->frame_len > 0;
+        slot->seq = pf.seq;
         notify = 1;
     }
     if (state) {

@@ -478,23 +478,27 @@ static int on_writeable(srv_server *srv, struct lws *wsi, srv_session *s)
         len = s->state_len;
         memcpy(s->sendbuf + LWS_PRE, s->state, len);
         s->state_new = 0;
-    } else if (s->frame_new) {
-        s->frame_new = 0;
+    } else if (s->fq_len) {
         if (lag_ns(s, now) > ms_ns(srv->cfg.lag_soft_ms)) {
-            /* The client is behind on acks: withhold, and mark the gap for resync. */
-            s->frames_dropped++;
+            /* The client is behind on acks: withhold everything pending, resync later. */
+            s->frames_dropped += (uint64_t)s->fq_len;
+            atomic_fetch_add_explicit(&srv->metrics.frames_dropped_lag, (uint64_t)s->fq_len,
+                                      memory_order_relaxed);
+            s->fq_len = 0;
             s->gap = 1;
-            atomic_fetch_add_explicit(&srv->metrics.frames_dropped_lag, 1, memory_order_relaxed);
         } else {
-            len = s->frame_len;
-            binary = s->frame_binary;
-            seq = s->frame_seq;
-            memcpy(s->sendbuf + LWS_PRE, s->frame, len);
+            const struct srv_frame_slot *slot = &s->fq[s->fq_head];
+            len = slot->len;
+            binary = slot->binary;
+            seq = slot->seq;
+            memcpy(s->sendbuf + LWS_PRE, slot->buf, len);
+            s->fq_head = (s->fq_head + 1) % SRV_FRAME_SLOTS;
+            s->fq_len--;
             s->frames_sent++;
             is_frame = 1;
         }
     }
-    more = s->state_new || s->frame_new;
+    more = s->state_new || s->fq_len > 0;
     pthread_mutex_unlock(&s->m);
     if (len) {
         int w =
