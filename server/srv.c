@@ -253,9 +253,10 @@ st_status srv_run(const srv_config *cfg, st_error *err)
     }
     uint64_t t_destroy = srv_clock_ns();
     lws_sul_cancel(&srv->sul_house);
+    srv_sim_join(srv->sim);        /* workers use the context (lws_cancel_service) */
     lws_context_destroy(srv->ctx); /* CLOSED for every remaining connection */
     srv->ctx = NULL;
-    srv_sim_stop(srv->sim);
+    srv_sim_free(srv->sim);
     srv->sim = NULL;
     if (cfg->verbose)
         fprintf(stderr, "stride serve: stopped (teardown %.1f ms)\n",
@@ -266,7 +267,8 @@ st_status srv_run(const srv_config *cfg, st_error *err)
     goto out;
 
 out_early:
-    srv_sim_stop(srv->sim);
+    srv_sim_join(srv->sim);
+    srv_sim_free(srv->sim);
 out:
     the_server = NULL;
     srv_ipmap_free(&srv->ipmap);

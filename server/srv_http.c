@@ -106,6 +106,8 @@ int srv_http_callback(struct lws *wsi, enum lws_callback_reasons reason, void *u
         /* A WebSocket upgrade without Sec-WebSocket-Protocol lands here: refuse it. */
         if (srv)
             atomic_fetch_add(&srv->metrics.handshakes_rejected[SRV_REJECT_SUBPROTOCOL], 1);
+        lws_return_http_status(wsi, HTTP_STATUS_BAD_REQUEST,
+                               "Sec-WebSocket-Protocol: pose.v1 is required");
         return 1;
     case LWS_CALLBACK_HTTP:
         if (!srv || !pss)

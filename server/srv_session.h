@@ -69,9 +69,10 @@ typedef struct srv_session {
     size_t rx_len, rx_cap, rx_total;
     int rx_active, rx_binary, rx_over;
     srv_bucket bucket;
-    uint64_t rl_since_ns, rl_last_error_ns; /* rate-limit streak, last rate_limited error */
-    uint64_t last_msg_ns;                   /* last valid message (idle timeout) */
-    terrain terr;                           /* what the client has set, for terrain "add" */
+    uint64_t rl_win_start_ns, rl_last_error_ns; /* rate-limit window; last rate_limited error */
+    int rl_win_drops, rl_bad_windows;
+    uint64_t last_msg_ns; /* last valid message (idle timeout) */
+    terrain terr;         /* what the client has set, for terrain "add" */
     struct {
         uint32_t seq;
         uint64_t ns;

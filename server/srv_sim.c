@@ -22,7 +22,10 @@
 #include "srv_server.h"
 
 enum {
-    SIM_SLACK_NS = 300000,       /* step sessions due within 0.3 ms together */
+    /* Sessions due within 2 ms are stepped together (up to 2 ms early): at most 500 service
+     * wake-ups per second per worker instead of one per frame, since every wake-up costs the
+     * service thread a poll() over all sockets. */
+    SIM_SLACK_NS = 2000000,
     SIM_IDLE_WAIT_NS = 200000000 /* heartbeat period when nothing is due */
 };
 
@@ -48,7 +51,8 @@ struct srv_sim {
     srv_server *srv;
     srv_worker *w;
     int n;
-    pthread_mutex_t om; /* outbox */
+    pthread_mutex_t om;      /* outbox */
+    atomic_int wake_pending; /* a lws_cancel_service() is in flight: do not send another */
     srv_event *out, *spare;
     size_t nout, capout, capspare;
 };
@@ -164,11 +168,13 @@ static void flush_events(srv_worker *w)
     sim->nout += n;
     pthread_mutex_unlock(&sim->om);
     w->nlocal = 0;
-    lws_cancel_service(sim->srv->ctx);
+    if (!atomic_exchange(&sim->wake_pending, 1))
+        lws_cancel_service(sim->srv->ctx);
 }
 
 size_t srv_sim_drain(srv_sim *sim, const srv_event **events)
 {
+    atomic_store(&sim->wake_pending, 0); /* before the swap: later events wake us again */
     pthread_mutex_lock(&sim->om);
     /* Swap buffers: the caller reads the old one while workers append to the other. */
     srv_event *full = sim->out;
@@ -449,6 +455,7 @@ st_status srv_sim_start(srv_server *srv, int nthreads, srv_sim **out, st_error *
         return st_fail(err, ST_ENOMEM, 0, "workers: out of memory");
     }
     pthread_mutex_init(&sim->om, NULL);
+    atomic_init(&sim->wake_pending, 0);
     /* Workers must not take SIGINT/SIGTERM: the service thread's poll has to see them. */
     sigset_t all, old;
     sigfillset(&all);
@@ -483,7 +490,7 @@ st_status srv_sim_start(srv_server *srv, int nthreads, srv_sim **out, st_error *
     pthread_sigmask(SIG_SETMASK, &old, NULL);
     *out = sim;
     if (rc != ST_OK)
-        srv_sim_stop(sim);
+        srv_sim_join(sim);
     return rc;
 }
 
@@ -545,7 +552,7 @@ int srv_sim_threads(const srv_sim *sim)
     return sim->n;
 }
 
-void srv_sim_stop(srv_sim *sim)
+void srv_sim_join(srv_sim *sim)
 {
     if (!sim)
         return;
@@ -558,7 +565,15 @@ void srv_sim_stop(srv_sim *sim)
         pthread_cond_signal(&w->cv);
         pthread_mutex_unlock(&w->m);
         pthread_join(w->th, NULL);
+        w->started = 0;
     }
+}
+
+void srv_sim_free(srv_sim *sim)
+{
+    if (!sim)
+        return;
+    srv_sim_join(sim);
     /* Every session a worker still knows of, plus those handed back and not yet freed. */
     for (int i = 0; i < sim->n; i++) {
         srv_worker *w = &sim->w[i];

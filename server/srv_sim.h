@@ -42,8 +42,11 @@ int srv_sim_alive(srv_sim *sim, uint64_t now_ns, uint64_t max_age_ns);
 uint64_t srv_sim_busy_ns(srv_sim *sim);
 int srv_sim_threads(const srv_sim *sim);
 
-/* Stops and joins the workers, then frees every session they still hold or handed back
- * (after the lws context is destroyed, so no connection refers to them). */
-void srv_sim_stop(srv_sim *sim);
+/* Shutdown is two calls around lws_context_destroy(): srv_sim_join() stops and joins the
+ * workers while the context still exists (they wake it with lws_cancel_service); after the
+ * context is gone (every connection closed), srv_sim_free() frees the sessions the workers
+ * still held or handed back, and the workers' memory. */
+void srv_sim_join(srv_sim *sim);
+void srv_sim_free(srv_sim *sim);
 
 #endif

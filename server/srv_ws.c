@@ -18,7 +18,7 @@ enum {
     RETRY_AFTER_MS = 1000,
 };
 
-static const uint64_t RATE_STREAK_NS = 3000000000ull; /* over the rate this long: bye */
+enum { RATE_BAD_WINDOWS = 3 }; /* seconds in a row over the message rate: bye */
 
 typedef struct ws_pss {
     srv_session *s;
@@ -112,6 +112,7 @@ static int filter_handshake(srv_server *srv, struct lws *wsi)
     lws_hdr_copy(wsi, uri, sizeof uri, WSI_TOKEN_GET_URI);
     if (strcmp(uri, "/ws") != 0) {
         atomic_fetch_add(&srv->metrics.handshakes_rejected[SRV_REJECT_PATH], 1);
+        lws_return_http_status(wsi, HTTP_STATUS_NOT_FOUND, "pose.v1 is served on /ws");
         return 1;
     }
     int olen = lws_hdr_copy(wsi, origin, sizeof origin, WSI_TOKEN_ORIGIN);
@@ -119,6 +120,7 @@ static int filter_handshake(srv_server *srv, struct lws *wsi)
     if (olen > 0 && !srv_origin_allowed(srv->cfg.origins, origin, host)) {
         atomic_fetch_add(&srv->metrics.handshakes_rejected[SRV_REJECT_ORIGIN], 1);
         lwsl_notice("refused WebSocket from origin %s\n", origin);
+        lws_return_http_status(wsi, HTTP_STATUS_FORBIDDEN, "origin not allowed");
         return 1;
     }
     return 0;
@@ -297,14 +299,21 @@ static void apply_terrain(srv_server *srv, srv_session *s, const proto_client_ms
 static void handle_message(srv_server *srv, srv_session *s, struct lws *wsi)
 {
     uint64_t now = srv_clock_ns();
+    /* Rate-limit windows of one second: drops in RATE_BAD_WINDOWS consecutive windows mean
+     * a sustained flood (the bucket refills, so a flood always gets some messages through). */
+    if (now - s->rl_win_start_ns >= 1000000000ull) {
+        int consecutive = now - s->rl_win_start_ns < 2000000000ull;
+        s->rl_bad_windows = (s->rl_win_drops && consecutive) ? s->rl_bad_windows + 1 : 0;
+        s->rl_win_drops = 0;
+        s->rl_win_start_ns = now;
+    }
     if (!srv_bucket_take(&s->bucket, now)) {
-        if (!s->rl_since_ns)
-            s->rl_since_ns = now;
-        if (now - s->rl_since_ns > RATE_STREAK_NS) {
+        s->rl_win_drops++;
+        atomic_fetch_add(&srv->metrics.errors[PROTO_E_RATE_LIMITED], 1);
+        if (s->rl_bad_windows >= RATE_BAD_WINDOWS - 1) {
             send_bye(srv, s, PROTO_BYE_RATE_LIMITED, "message rate over the limit for 3 s");
             return;
         }
-        atomic_fetch_add(&srv->metrics.errors[PROTO_E_RATE_LIMITED], 1);
         if (now - s->rl_last_error_ns >= 1000000000ull) {
             s->rl_last_error_ns = now;
             proto_error e;
@@ -316,7 +325,6 @@ static void handle_message(srv_server *srv, srv_session *s, struct lws *wsi)
         }
         return;
     }
-    s->rl_since_ns = 0;
 
     proto_client_msg m;
     proto_error e;

@@ -80,6 +80,12 @@ export class Client {
     this.closedP = new Promise((r) => this.ws.on('close', (code, reason) => { this.closed = { code, reason: reason.toString(), at: performance.now() }; r(this.closed); this.notify(); }));
     this.ws.on('error', () => {});
     this.ws.on('message', (data, isBinary) => this.onMessage(data, isBinary));
+    // The timer half of the ack rule: the newest processed frame is acked within 200 ms even
+    // when no further frame arrives (otherwise a burst's tail would never be acked).
+    if (ack) {
+      this.ackTimer = setInterval(() => { if (performance.now() - (this.ackAt || 0) >= 200) this.sendAck(); }, 50);
+      this.ws.on('close', () => clearInterval(this.ackTimer));
+    }
   }
   onMessage(data, isBinary) {
     const at = performance.now();
@@ -102,13 +108,17 @@ export class Client {
     const last = this.frames[this.frames.length - 1];
     if (this.ack && last && last.at === at) {
       this.sinceAck = (this.sinceAck || 0) + 1;
-      if (this.sinceAck >= this.ackEvery || at - (this.ackAt || 0) >= 200) {
-        this.send({ type: 'ack', frame: last.seq });
-        this.sinceAck = 0;
-        this.ackAt = at;
-      }
+      if (this.sinceAck >= this.ackEvery || at - (this.ackAt || 0) >= 200) this.sendAck();
     }
     this.notify();
+  }
+  sendAck() {
+    const last = this.frames[this.frames.length - 1];
+    if (!last || last.seq === this.ackedSeq) return;
+    this.send({ type: 'ack', frame: last.seq });
+    this.ackedSeq = last.seq;
+    this.sinceAck = 0;
+    this.ackAt = performance.now();
   }
   notify() { for (const l of [...this.listeners]) l(); }
   send(obj) { if (this.ws.readyState === WebSocket.OPEN) this.ws.send(typeof obj === 'string' || Buffer.isBuffer(obj) ? obj : JSON.stringify(obj)); }
