@@ -67,3 +67,6 @@ add_executable(stride cli/main.c)
 target_link_libraries(stride PRIVATE stride_cli stride_warnings)
 
 add_subdirectory(tests)
+if(EXISTS ${PROJECT_SOURCE_DIR}/clients/CMakeLists.txt)
+  add_subdirectory(clients)
+endif()

@@ -40,6 +40,7 @@ void srv_metrics_init(srv_metrics *m)
     memset(m, 0, sizeof *m);
     srv_hist_init(&m->tick_lateness, lateness_bounds);
     srv_hist_init(&m->synthesis, synthesis_bounds);
+    srv_hist_init(&m->frame_wait, lateness_bounds);
 }
 
 typedef struct out {
@@ -188,6 +189,9 @@ size_t srv_metrics_render(const srv_metrics *m, const srv_gauges *g, char *buf, 
     hist(&o, "stride_tick_lateness_seconds", "Delay between a step's due time and its start.",
          &m->tick_lateness);
     hist(&o, "stride_synthesis_seconds", "Time of one controller step (ctl_step).", &m->synthesis);
+    hist(&o, "stride_frame_wait_seconds",
+         "Time a frame waited between its simulation step and its write to the socket.",
+         &m->frame_wait);
     family(&o, "stride_worker_threads", "gauge", "Simulation worker threads.");
     emit(&o, "stride_worker_threads %d\n", g->workers);
     family(&o, "stride_worker_load_ratio", "gauge",

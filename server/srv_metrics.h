@@ -41,6 +41,7 @@ typedef struct srv_metrics {
     atomic_uint_fast64_t ticks, tick_overruns;
     srv_hist tick_lateness; /* how late a step started after its due time */
     srv_hist synthesis;     /* ctl_step duration */
+    srv_hist frame_wait;    /* from a frame's publication to its write */
 } srv_metrics;
 
 void srv_metrics_init(srv_metrics *m);

@@ -72,6 +72,7 @@ typedef struct srv_session {
     uint64_t rl_win_start_ns, rl_last_error_ns; /* rate-limit window; last rate_limited error */
     int rl_win_drops, rl_bad_windows;
     uint64_t last_msg_ns; /* last valid message (idle timeout) */
+    uint64_t validity_ns; /* last lws_validity_confirmed() */
     terrain terr;         /* what the client has set, for terrain "add" */
     struct {
         uint32_t seq;
@@ -95,6 +96,7 @@ typedef struct srv_session {
         size_t len;
         int binary;
         uint32_t seq;
+        uint64_t made_ns; /* when the worker published it */
     } fq[SRV_FRAME_SLOTS];
     int fq_head, fq_len;
     char state[PROTO_STATE_MAX];

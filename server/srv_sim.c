@@ -1,8 +1,12 @@
 /* srv_sim.c - simulation worker threads (see srv_sim.h).
  *
- * Timing: each session has its own grid due_n = t0 + n * 1e9 / fps, anchored at its connect
- * time, so sessions are naturally staggered and never drift. A worker sleeps on a condition
- * variable (CLOCK_MONOTONIC) until the earliest due time, then steps every session due within
+ * Timing: each session has its own grid due_n = g0 + n * 1e9 / fps and never drifts. g0 is the
+ * connect time rounded up to one of SIM_PHASES phase slots per frame period (shared by the
+ * whole server), so sessions are spread over the period in a few groups rather than one per
+ * connect instant: a worker wakes once per group, and so does the service thread, whose every
+ * wake-up costs a poll() over all sockets. (With per-session phases, 200 sessions cost the
+ * service thread 3x the CPU, measured.) A worker sleeps on a condition variable
+ * (CLOCK_MONOTONIC) until the earliest due time and steps every session due within
  * SIM_SLACK_NS. A session more than one period behind skips the missed steps (counted as
  * overruns) instead of bursting to catch up, which would only deepen an overload.
  */
@@ -14,6 +18,7 @@
 #include <pthread.h>
 #include <signal.h>
 #include <stdatomic.h>
+#include <stdio.h>
 #include <stdlib.h>
 #include <string.h>
 #include <time.h>
@@ -22,10 +27,8 @@
 #include "srv_server.h"
 
 enum {
-    /* Sessions due within 2 ms are stepped together (up to 2 ms early): at most 500 service
-     * wake-ups per second per worker instead of one per frame, since every wake-up costs the
-     * service thread a poll() over all sockets. */
-    SIM_SLACK_NS = 2000000,
+    SIM_PHASES = 4,              /* phase groups per frame period */
+    SIM_SLACK_NS = 1000000,      /* sessions due within 1 ms are stepped together */
     SIM_IDLE_WAIT_NS = 200000000 /* heartbeat period when nothing is due */
 };
 
@@ -196,6 +199,16 @@ static uint64_t due_of(const srv_session *s, uint64_t n, double fps)
     return s->grid_ns + (uint64_t)llround((double)n * 1e9 / fps);
 }
 
+/* The first phase-slot boundary at or after t (slots of period / SIM_PHASES from origin). */
+static uint64_t phase_slot(uint64_t origin, uint64_t t, double fps)
+{
+    double slot = 1e9 / fps / SIM_PHASES;
+    if (t <= origin)
+        return origin;
+    double k = ceil((double)(t - origin) / slot);
+    return origin + (uint64_t)llround(k * slot);
+}
+
 /* Whether frame n is sent at rate_hz out of fps: when floor(n * rate / fps) advances. */
 static int rate_selects(uint64_t n, double rate_hz, double fps)
 {
@@ -323,6 +336,7 @@ static int step_session(srv_worker *w, srv_session *s, uint64_t now)
             slot->binary = 1;
         }
         slot->seq = pf.seq;
+        slot->made_ns = srv_clock_ns();
         notify = 1;
     }
     if (state) {
@@ -387,7 +401,7 @@ static void *worker_main(void *arg)
             for (int i = 0; i < w->nin; i++) {
                 srv_session *s = w->inbox[i];
                 s->n = 0;
-                s->grid_ns = s->t0_ns;
+                s->grid_ns = phase_slot(w->sim->srv->start_ns, s->t0_ns, fps);
                 s->due_ns = due_of(s, 0, fps);
                 if (heap_push(w, s) != 0) {
                     /* Cannot happen (the heap is reserved for max_sessions at start). If it
@@ -486,6 +500,9 @@ st_status srv_sim_start(srv_server *srv, int nthreads, srv_sim **out, st_error *
             break;
         }
         w->started = 1;
+        char name[32];
+        snprintf(name, sizeof name, "stride-sim%d", i % 100); /* at most 15 characters */
+        pthread_setname_np(w->th, name); /* visible in top -H and /proc/PID/task/ * /comm */
     }
     pthread_sigmask(SIG_SETMASK, &old, NULL);
     *out = sim;

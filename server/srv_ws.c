@@ -200,6 +200,9 @@ static void on_closed(srv_server *srv, ws_pss *pss)
         return;
     pss->s = NULL;
     int reason = s->closing ? s->close_reason : SRV_CLOSE_CLIENT;
+    lwsl_notice("session %s closed (%s%s)\n", s->sid,
+                reason == SRV_CLOSE_CLIENT ? "client" : proto_bye_name((proto_bye)reason),
+                s->closing && !s->close_now ? ", before its bye was sent" : "");
     atomic_fetch_add(&srv->metrics.sessions_closed[reason], 1);
     list_remove(srv, s);
     if (s->counted_ip)
@@ -341,7 +344,13 @@ static void handle_message(srv_server *srv, srv_session *s, struct lws *wsi)
         return;
     }
     s->last_msg_ns = now;
-    lws_validity_confirmed(wsi);
+    /* Tells lws the peer is alive (no ping needed). Rescheduling its timer is a sorted-list
+     * insert over every connection (10% of the service thread at 1000 sessions when done per
+     * message), so do it at most every half ping interval. */
+    if (now - s->validity_ns >= (uint64_t)(srv->cfg.ping_interval_s * 0.5e9)) {
+        s->validity_ns = now;
+        lws_validity_confirmed(wsi);
+    }
     atomic_fetch_add_explicit(&srv->metrics.messages_in[m.type], 1, memory_order_relaxed);
     switch (m.type) {
     case PROTO_MSG_CONTROL:
@@ -496,6 +505,8 @@ static int on_writeable(srv_server *srv, struct lws *wsi, srv_session *s)
             s->gap = 1;
         } else {
             const struct srv_frame_slot *slot = &s->fq[s->fq_head];
+            srv_hist_observe_ns(&srv->metrics.frame_wait,
+                                now > slot->made_ns ? now - slot->made_ns : 0);
             len = slot->len;
             binary = slot->binary;
             seq = slot->seq;

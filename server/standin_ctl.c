@@ -7,6 +7,7 @@
  * terrain height under the root. It ignores the model and the mode. Nothing in server/
  * depends on this file beyond ctl.h.
  */
+#define _POSIX_C_SOURCE 200809L
 #if defined(__has_include)
 #if __has_include("../core/ctl.c")
 #error "core/ctl.c exists now: delete server/standin_ctl.c"
@@ -16,6 +17,7 @@
 #include <math.h>
 #include <stdlib.h>
 #include <string.h>
+#include <time.h>
 
 #include "ctl.h"
 #include "terrain.h"
@@ -35,6 +37,11 @@ struct ctl {
     int stance;
 };
 
+/* Benchmark knob of the stand-in only: STRIDE_STANDIN_COST_US=N makes every step spin N
+ * microseconds, to measure how the server spreads a costly controller over its worker threads
+ * before the real one exists. Read once at the first create. */
+static double standin_cost_s = -1.0;
+
 void ctl_config_default(ctl_config *cfg)
 {
     cfg->fps = 36.0;
@@ -50,6 +57,10 @@ st_status ctl_create(const gpdm_model *model, const terrain *terr, const ctl_con
         return st_fail(err, ST_EINVAL, 0, "ctl_create: NULL argument");
     if (!(cfg->fps >= 36.0 && cfg->fps <= 120.0))
         return st_fail(err, ST_ERANGE, 0, "ctl_create: fps %g outside 36..120", cfg->fps);
+    if (standin_cost_s < 0.0) {
+        const char *e = getenv("STRIDE_STANDIN_COST_US");
+        standin_cost_s = e ? atof(e) * 1e-6 : 0.0;
+    }
     ctl *c = calloc(1, sizeof *c);
     if (!c)
         return st_fail(err, ST_ENOMEM, 0, "ctl_create: out of memory");
@@ -98,8 +109,21 @@ static double wrap_pi(double a)
     return a - 2.0 * PI_ * floor((a + PI_) / (2.0 * PI_));
 }
 
+
+static void standin_spin(void)
+{
+    if (standin_cost_s <= 0.0)
+        return;
+    struct timespec a, b;
+    clock_gettime(CLOCK_MONOTONIC, &a);
+    do
+        clock_gettime(CLOCK_MONOTONIC, &b);
+    while ((double)(b.tv_sec - a.tv_sec) + (double)(b.tv_nsec - a.tv_nsec) * 1e-9 < standin_cost_s);
+}
+
 st_status ctl_step(ctl *c, ctl_frame *out)
 {
+    standin_spin();
     double dt = 1.0 / c->cfg.fps;
     double turn = wrap_pi(c->desired - c->heading);
     double lim = standin_turn * dt;

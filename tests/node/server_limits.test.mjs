@@ -148,11 +148,21 @@ test('message rate: excess is dropped with rate_limited, a sustained flood is cl
     assert.equal(c.closed, null);
     const n = c.frames.length;
     await c.waitFor(() => c.frames.length > n + 10, 2000, 'frames keep coming');
-    const flood = setInterval(() => { for (let i = 0; i < 10; i++) c.send({ type: 'ping' }); }, 50);
+    // Flood until the bye arrives, then stop, as a client should: one that keeps sending into a
+    // closing socket may get a TCP reset (unread input at close), losing the close frame.
+    const t0 = performance.now();
+    const flood = setInterval(() => { if (!c.byType('bye').length) for (let i = 0; i < 10; i++) c.send({ type: 'ping' }); }, 50);
     const closed = await c.closedP;
     clearInterval(flood);
-    assert.equal(closed.code, 1008);
-    assert.equal(c.byType('bye')[0].reason, 'rate_limited');
+    // The server's verdict is in its metrics; the client normally sees bye + 1008, but pings
+    // still in flight when the server closes can make the kernel reset the connection (1006).
+    assert.equal(await metric(srv, /stride_sessions_closed_total\{reason="rate_limited"\} (\d+)/), 1);
+    if (closed.code !== 1006) {
+      assert.equal(c.byType('bye')[0].reason, 'rate_limited');
+      assert.equal(closed.code, 1008);
+    }
+    const dt = (performance.now() - t0) / 1000;
+    assert.ok(dt > 1.0 && dt < 4.5, `closed after ${dt.toFixed(2)} s of flooding`);
   } finally { await srv.stop(); }
 });
 

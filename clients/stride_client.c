@@ -1,0 +1,831 @@
+/* stride_client.c - the reference game client for the pose.v1 protocol (protocol/PROTOCOL.md),
+ * written on the libwebsockets client API. Copy it: it shows everything a client must do.
+ *
+ *   1. Connect to ws://HOST:PORT/ws with subprotocol "pose.v1" (PROTO_SUBPROTOCOL).
+ *   2. Read `hello` (the first message) and parse its skeleton (proto_skeleton_from_hello):
+ *      joints, parents, offsets, rotation orders, the 31-DOF layout. Nothing else is needed to
+ *      place the character: no skeleton file, no shared code with the server.
+ *   3. Frames arrive as binary messages (the default; `subscribe` can switch to JSON). Decode
+ *      them (proto_frame_decode_binary: 20-byte little-endian header, then float32 values).
+ *   4. Ack the newest processed frame every 8 frames and whenever it has stayed unacked for
+ *      hello.limits.ack_interval_ms, or the server withholds frames and finally closes (4003).
+ *   5. Steer with `control` messages (here from a script file or stdin, see below).
+ *   6. Rebuild joint world positions by forward kinematics from the hello description
+ *      (proto_skeleton_fk) and print them, one JSON line per printed frame.
+ *
+ * Script / stdin lines (one command per line, '#' comments):
+ *   wait S                 pause the script S seconds
+ *   dir X Z                walk toward the world direction (X, Z)
+ *   heading H              walk toward heading H (rad, 0 = +Z, +pi/2 = +X)
+ *   stairs X Z H RISE RUN WIDTH COUNT [down]   replace the terrain with one staircase
+ *   clear                  flat ground again
+ *   reset                  back to the origin
+ *   json {...}             send a raw JSON message
+ *   quit                   close the connection (code 1000) and exit
+ *
+ * Load mode (--clients N) opens N connections in one thread, steers each to a random heading
+ * every few seconds, and reports per-client frame rate, inter-frame gaps and dropped frames;
+ * bench/load.sh drives it against a server it starts.
+ */
+#define _GNU_SOURCE
+#include <errno.h>
+#include <getopt.h>
+#include <math.h>
+#include <pthread.h>
+#include <signal.h>
+#include <stdio.h>
+#include <stdlib.h>
+#include <string.h>
+#include <sys/resource.h>
+#include <time.h>
+#include <unistd.h>
+
+#include <libwebsockets.h>
+
+#include "proto_frame.h"
+#include "proto_skeleton.h"
+#include "proto_version.h"
+
+enum {
+    RX_MAX = 65536,   /* longest message we accept (hello is ~6 KB) */
+    OUTQ = 16,        /* queued outgoing messages per connection */
+    GAP_BIN_US = 100, /* inter-frame gap histogram: 0.1 ms bins ... */
+    GAP_BINS = 50000, /* ... up to 5 s */
+    TICK_US = 50000,  /* housekeeping period: acks, script, steering */
+};
+
+typedef struct conn {
+    struct lws *wsi;
+    int index, open, done, close_code, hello_ok;
+    unsigned char *rx;
+    size_t rx_len;
+    int rx_binary, rx_over;
+    char *outq[OUTQ];
+    size_t outlen[OUTQ];
+    int oq_head, oq_len, closing;
+    /* acks */
+    int64_t last_seq, acked_seq;
+    int since_ack;
+    double ack_at;
+    /* script */
+    int script_pos;
+    double script_next;
+    uint32_t msg_seq;
+    /* stats */
+    uint64_t frames, frames_window, missing, resync;
+    double first_at, last_at, window_first, window_last, max_gap;
+    double next_steer;
+} conn;
+
+static struct {
+    const char *host, *path, *script_file, *format;
+    int port, nclients, print_every, report, verbose, quiet;
+    double duration, warmup, steer_s;
+    int server_pid;
+} opt = {"127.0.0.1", "/ws", NULL, "binary", 8080, 1, 9, 0, 0, 0, 0.0, 1.0, 2.0, 0};
+
+static struct lws_context *ctx;
+static conn *conns;
+static proto_skeleton skel;
+static int have_skel, interrupted, connected, established, failed, finished_conns;
+static double t_start, t_all_open, window_start, window_end, ack_interval = 0.25;
+static char **script;
+static int nscript;
+static uint32_t *gap_hist;
+static uint64_t gap_count;
+static lws_sorted_usec_list_t sul_tick;
+static unsigned long long rng_state = 0x9e3779b97f4a7c15ull;
+
+/* stdin lines, handed from a reader thread to the lws thread. */
+static pthread_mutex_t in_mu = PTHREAD_MUTEX_INITIALIZER;
+static char *in_lines[64];
+static int in_count, stdin_eof;
+
+static double now_s(void)
+{
+    struct timespec ts;
+    clock_gettime(CLOCK_MONOTONIC, &ts);
+    return (double)ts.tv_sec + (double)ts.tv_nsec * 1e-9;
+}
+
+static double rnd(void)
+{
+    rng_state = rng_state * 6364136223846793005ull + 1442695040888963407ull;
+    return (double)(rng_state >> 11) / 9007199254740992.0;
+}
+
+/* ---- sending ----------------------------------------------------------------------------- */
+
+static void conn_send(conn *c, const char *text)
+{
+    if (!c->open || c->closing || c->oq_len >= OUTQ)
+        return;
+    size_t n = strlen(text);
+    char *b = malloc(LWS_PRE + n);
+    if (!b)
+        return;
+    memcpy(b + LWS_PRE, text, n);
+    int i = (c->oq_head + c->oq_len) % OUTQ;
+    c->outq[i] = b;
+    c->outlen[i] = n;
+    c->oq_len++;
+    lws_callback_on_writable(c->wsi);
+}
+
+static void send_ack(conn *c, double now)
+{
+    if (c->last_seq < 0 || c->last_seq == c->acked_seq)
+        return;
+    char m[64];
+    snprintf(m, sizeof m, "{\"type\":\"ack\",\"frame\":%lld}", (long long)c->last_seq);
+    conn_send(c, m);
+    c->acked_seq = c->last_seq;
+    c->since_ack = 0;
+    c->ack_at = now;
+}
+
+/* One script or stdin command. Returns the seconds to wait (wait), -1 to quit, else 0. */
+static double run_command(conn *c, const char *line)
+{
+    char m[1024];
+    double a, b, h, rise, run, width;
+    int count;
+    char down[16] = "";
+    while (*line == ' ' || *line == '\t')
+        line++;
+    if (!*line || *line == '#' || *line == '\n')
+        return 0;
+    if (sscanf(line, "wait %lf", &a) == 1)
+        return a;
+    if (strncmp(line, "quit", 4) == 0)
+        return -1;
+    if (sscanf(line, "dir %lf %lf", &a, &b) == 2) {
+        snprintf(m, sizeof m, "{\"type\":\"control\",\"seq\":%u,\"dir\":[%.9g,%.9g]}", ++c->msg_seq,
+                 a, b);
+    } else if (sscanf(line, "heading %lf", &a) == 1) {
+        snprintf(m, sizeof m, "{\"type\":\"control\",\"seq\":%u,\"heading\":%.9g}", ++c->msg_seq,
+                 a);
+    } else if (sscanf(line, "stairs %lf %lf %lf %lf %lf %lf %d %15s", &a, &b, &h, &rise, &run,
+                      &width, &count, down) >= 7) {
+        snprintf(m, sizeof m,
+                 "{\"type\":\"terrain\",\"seq\":%u,\"op\":\"set\",\"features\":[{\"kind\":"
+                 "\"stairs\",\"x\":%.9g,\"z\":%.9g,\"heading\":%.9g,\"rise\":%.9g,\"run\":%.9g,"
+                 "\"width\":%.9g,\"count\":%d,\"down\":%s,\"landing\":2}]}",
+                 ++c->msg_seq, a, b, h, rise, run, width, count,
+                 strcmp(down, "down") == 0 ? "true" : "false");
+    } else if (strncmp(line, "clear", 5) == 0) {
+        snprintf(m, sizeof m, "{\"type\":\"terrain\",\"seq\":%u,\"op\":\"clear\"}", ++c->msg_seq);
+    } else if (strncmp(line, "reset", 5) == 0) {
+        snprintf(m, sizeof m, "{\"type\":\"reset\",\"seq\":%u}", ++c->msg_seq);
+    } else if (strncmp(line, "json ", 5) == 0 || line[0] == '{') {
+        snprintf(m, sizeof m, "%s", line[0] == '{' ? line : line + 5);
+        m[strcspn(m, "\r\n")] = '\0';
+    } else {
+        fprintf(stderr, "stride-client: unknown command: %s", line);
+        return 0;
+    }
+    conn_send(c, m);
+    return 0;
+}
+
+/* ---- receiving --------------------------------------------------------------------------- */
+
+static void print_frame(const proto_frame *f)
+{
+    double pos[PROTO_SKEL_MAX_JOINTS][3];
+    proto_skeleton_fk(&skel, f->q, pos);
+    printf("{\"seq\":%u,\"t\":%.4f,\"stance\":\"%s\",\"contact\":[%d,%d],\"joints\":{", f->seq,
+           f->t, (f->flags & PROTO_FLAG_STANCE_RIGHT) ? "right" : "left",
+           !!(f->flags & PROTO_FLAG_CONTACT_L), !!(f->flags & PROTO_FLAG_CONTACT_R));
+    for (int j = 0; j < skel.njoints; j++)
+        printf("%s\"%s\":[%.4f,%.4f,%.4f]", j ? "," : "", skel.joints[j].name, pos[j][0], pos[j][1],
+               pos[j][2]);
+    printf("}}\n");
+    fflush(stdout);
+}
+
+static void on_frame(conn *c, const proto_frame *f, double now)
+{
+    if (c->frames && f->seq > (uint32_t)c->last_seq + 1)
+        c->missing += f->seq - (uint32_t)c->last_seq - 1;
+    if (f->flags & PROTO_FLAG_RESYNC)
+        c->resync++;
+    double gap = c->frames ? now - c->last_at : 0.0;
+    if (!c->frames)
+        c->first_at = now;
+    c->frames++;
+    c->last_at = now;
+    c->last_seq = f->seq;
+    if (now >= window_start && now < window_end && window_start > 0) {
+        if (c->frames_window && gap > 0) {
+            size_t bin = (size_t)(gap * 1e6 / GAP_BIN_US);
+            gap_hist[bin < GAP_BINS ? bin : GAP_BINS - 1]++;
+            gap_count++;
+            if (gap > c->max_gap)
+                c->max_gap = gap;
+        }
+        if (!c->frames_window)
+            c->window_first = now;
+        c->frames_window++;
+        c->window_last = now;
+    }
+    if (++c->since_ack >= 8)
+        send_ack(c, now);
+    if (opt.nclients == 1 && have_skel && opt.print_every > 0 && f->seq % opt.print_every == 0 &&
+        !opt.quiet)
+        print_frame(f);
+}
+
+/* Minimal JSON frame reader for --format json: seq, t, flags and q, as the server prints them. */
+static int parse_json_frame(const char *s, proto_frame *f)
+{
+    const char *p = strstr(s, "\"seq\":"), *q = strstr(s, "\"q\":["), *fl = strstr(s, "\"flags\":");
+    const char *t = strstr(s, "\"t\":");
+    if (!p || !q || !fl || !t)
+        return -1;
+    f->seq = (uint32_t)strtoul(p + 6, NULL, 10);
+    f->t = strtod(t + 4, NULL);
+    f->flags = (uint16_t)strtoul(fl + 8, NULL, 10);
+    char *e = (char *)q + 5;
+    for (int i = 0; i < SKEL_NDOF; i++) {
+        f->q[i] = strtof(e, &e);
+        if (*e == ',')
+            e++;
+    }
+    f->ndof = SKEL_NDOF;
+    return 0;
+}
+
+static void on_message(conn *c)
+{
+    double now = now_s();
+    proto_frame f;
+    if (c->rx_binary) {
+        st_error err = {0, ""};
+        if (proto_frame_decode_binary(c->rx, c->rx_len, &f, &err) == ST_OK)
+            on_frame(c, &f, now);
+        else if (opt.verbose)
+            fprintf(stderr, "client %d: %s\n", c->index, err.msg);
+        return;
+    }
+    c->rx[c->rx_len] = '\0';
+    const char *text = (const char *)c->rx;
+    if (strncmp(text, "{\"type\":\"frame\"", 15) == 0) {
+        if (parse_json_frame(text, &f) == 0)
+            on_frame(c, &f, now);
+        return;
+    }
+    if (strstr(text, "\"type\":\"hello\"")) {
+        c->hello_ok = 1;
+        if (!have_skel) {
+            st_error err = {0, ""};
+            if (proto_skeleton_from_hello(text, c->rx_len, &skel, &err) != ST_OK) {
+                fprintf(stderr, "stride-client: bad hello: %s\n", err.msg);
+                interrupted = 1;
+                return;
+            }
+            have_skel = 1;
+            const char *ai = strstr(text, "\"ack_interval_ms\":");
+            if (ai)
+                ack_interval = strtod(ai + 18, NULL) * 1e-3;
+            if (opt.nclients == 1 && !opt.quiet)
+                fprintf(stderr, "stride-client: hello: %d joints, %d DOFs, ack every %.0f ms\n",
+                        skel.njoints, skel.ndof, ack_interval * 1e3);
+        }
+        if (strcmp(opt.format, "json") == 0)
+            conn_send(c, "{\"type\":\"subscribe\",\"format\":\"json\"}");
+        return;
+    }
+    if (opt.nclients == 1 || opt.verbose)
+        fprintf(stderr, "stride-client: %s\n", text);
+}
+
+/* ---- lws --------------------------------------------------------------------------------- */
+
+static int callback(struct lws *wsi, enum lws_callback_reasons reason, void *user, void *in,
+                    size_t len)
+{
+    conn *c = user;
+    switch (reason) {
+    case LWS_CALLBACK_CLIENT_ESTABLISHED:
+        c->open = 1;
+        established++;
+        break;
+    case LWS_CALLBACK_CLIENT_CONNECTION_ERROR:
+        fprintf(stderr, "stride-client: connection %d failed: %s\n", c ? c->index : -1,
+                in ? (const char *)in : "?");
+        if (c) {
+            c->wsi = NULL;
+            c->done = 1;
+        }
+        failed++;
+        break;
+    case LWS_CALLBACK_WS_PEER_INITIATED_CLOSE:
+        if (c && len >= 2)
+            c->close_code = (((const unsigned char *)in)[0] << 8) | ((const unsigned char *)in)[1];
+        break;
+    case LWS_CALLBACK_CLIENT_CLOSED:
+        if (c) {
+            c->open = 0;
+            c->done = 1;
+            c->wsi = NULL;
+            finished_conns++;
+            if (opt.nclients == 1)
+                interrupted = 1;
+        }
+        break;
+    case LWS_CALLBACK_CLIENT_RECEIVE:
+        if (!c)
+            break;
+        if (lws_is_first_fragment(wsi) && !c->rx_over && c->rx_len == 0)
+            c->rx_binary = lws_frame_is_binary(wsi);
+        if (c->rx_len + len >= RX_MAX)
+            c->rx_over = 1;
+        else {
+            memcpy(c->rx + c->rx_len, in, len);
+            c->rx_len += len;
+        }
+        if (lws_is_final_fragment(wsi) && !lws_remaining_packet_payload(wsi)) {
+            if (!c->rx_over)
+                on_message(c);
+            c->rx_len = 0;
+            c->rx_over = 0;
+        }
+        break;
+    case LWS_CALLBACK_CLIENT_WRITEABLE:
+        if (!c)
+            break;
+        if (c->oq_len) {
+            int i = c->oq_head;
+            c->oq_head = (c->oq_head + 1) % OUTQ;
+            c->oq_len--;
+            int w =
+                lws_write(wsi, (unsigned char *)c->outq[i] + LWS_PRE, c->outlen[i], LWS_WRITE_TEXT);
+            free(c->outq[i]);
+            if (w < (int)c->outlen[i])
+                return -1;
+            if (c->oq_len)
+                lws_callback_on_writable(wsi);
+        } else if (c->closing) {
+            lws_close_reason(wsi, LWS_CLOSE_STATUS_NORMAL, (unsigned char *)"bye", 3);
+            return -1;
+        }
+        break;
+    case LWS_CALLBACK_EVENT_WAIT_CANCELLED: {
+        pthread_mutex_lock(&in_mu);
+        int n = in_count;
+        char *lines[64];
+        memcpy(lines, in_lines, sizeof lines);
+        in_count = 0;
+        int eof = stdin_eof;
+        pthread_mutex_unlock(&in_mu);
+        for (int i = 0; i < n; i++) {
+            if (conns && conns[0].open && run_command(&conns[0], lines[i]) < 0)
+                conns[0].closing = 1, lws_callback_on_writable(conns[0].wsi);
+            free(lines[i]);
+        }
+        if (eof && conns && conns[0].open && !opt.duration) {
+            conns[0].closing = 1;
+            lws_callback_on_writable(conns[0].wsi);
+        }
+        break;
+    }
+    default:
+        break;
+    }
+    return 0;
+}
+
+static const struct lws_protocols protocols[] = {
+    {PROTO_SUBPROTOCOL, callback, 0, RX_MAX, 0, NULL, 0},
+    {NULL, NULL, 0, 0, 0, NULL, 0},
+};
+
+static void connect_one(int i)
+{
+    struct lws_client_connect_info ci;
+    memset(&ci, 0, sizeof ci);
+    ci.context = ctx;
+    ci.address = opt.host;
+    ci.port = opt.port;
+    ci.path = opt.path;
+    ci.host = opt.host;
+    ci.protocol = PROTO_SUBPROTOCOL;
+    ci.local_protocol_name = PROTO_SUBPROTOCOL;
+    ci.userdata = &conns[i];
+    ci.pwsi = &conns[i].wsi;
+    conns[i].index = i;
+    conns[i].last_seq = conns[i].acked_seq = -1;
+    if (!lws_client_connect_via_info(&ci)) {
+        conns[i].done = 1;
+        failed++;
+    }
+}
+
+static void tick(lws_sorted_usec_list_t *sul)
+{
+    (void)sul;
+    double now = now_s();
+    /* Open connections in batches so the server sees a ramp, not a wall. */
+    for (int k = 0; k < 25 && connected < opt.nclients; k++)
+        connect_one(connected++);
+    if (!t_all_open && established + failed >= opt.nclients) {
+        t_all_open = now;
+        window_start = now + opt.warmup;
+        window_end = opt.duration > 0 ? window_start + opt.duration : 1e300;
+    }
+    int alive = 0;
+    for (int i = 0; i < connected; i++) {
+        conn *c = &conns[i];
+        if (c->done)
+            continue;
+        alive++;
+        if (!c->open)
+            continue;
+        if (now - c->ack_at >= ack_interval * 0.8)
+            send_ack(c, now);
+        if (opt.nclients > 1 && opt.steer_s > 0 && now >= c->next_steer) {
+            char m[96];
+            snprintf(m, sizeof m, "{\"type\":\"control\",\"seq\":%u,\"heading\":%.4f}",
+                     ++c->msg_seq, (rnd() * 2.0 - 1.0) * 3.14159);
+            conn_send(c, m);
+            c->next_steer = now + opt.steer_s * (0.5 + rnd());
+        }
+        while (nscript && c->script_pos < nscript && now >= c->script_next) {
+            double w = run_command(c, script[c->script_pos++]);
+            if (w < 0) {
+                c->closing = 1;
+                lws_callback_on_writable(c->wsi);
+                break;
+            }
+            c->script_next = now + w;
+        }
+    }
+    if (window_end > 0 && now >= window_end) {
+        for (int i = 0; i < connected; i++)
+            if (conns[i].open && !conns[i].closing) {
+                conns[i].closing = 1;
+                lws_callback_on_writable(conns[i].wsi);
+            }
+    }
+    if ((connected == opt.nclients && alive == 0) || (window_end > 0 && now > window_end + 2.0))
+        interrupted = 1;
+    lws_sul_schedule(ctx, 0, &sul_tick, tick, TICK_US);
+}
+
+static void *stdin_reader(void *arg)
+{
+    (void)arg;
+    char buf[1024];
+    while (fgets(buf, sizeof buf, stdin)) {
+        pthread_mutex_lock(&in_mu);
+        if (in_count < 64)
+            in_lines[in_count++] = strdup(buf);
+        pthread_mutex_unlock(&in_mu);
+        lws_cancel_service(ctx);
+    }
+    pthread_mutex_lock(&in_mu);
+    stdin_eof = 1;
+    pthread_mutex_unlock(&in_mu);
+    lws_cancel_service(ctx);
+    return NULL;
+}
+
+/* ---- report ------------------------------------------------------------------------------ */
+
+static int cmp_double(const void *a, const void *b)
+{
+    double x = *(const double *)a, y = *(const double *)b;
+    return (x > y) - (x < y);
+}
+
+static double gap_quantile(double q)
+{
+    if (!gap_count)
+        return 0;
+    uint64_t want = (uint64_t)ceil(q * (double)gap_count), acc = 0;
+    for (int i = 0; i < GAP_BINS; i++) {
+        acc += gap_hist[i];
+        if (acc >= want)
+            return (i + 0.5) * GAP_BIN_US * 1e-3; /* ms */
+    }
+    return GAP_BINS * GAP_BIN_US * 1e-3;
+}
+
+typedef struct proc_sample {
+    double cpu_s, rss_mb;
+    int ok;
+} proc_sample;
+
+static proc_sample sample_proc(int pid)
+{
+    proc_sample s = {0, 0, 0};
+    char p[64], line[1024];
+    snprintf(p, sizeof p, "/proc/%d/stat", pid);
+    FILE *f = fopen(p, "r");
+    if (!f)
+        return s;
+    if (fgets(line, sizeof line, f)) {
+        const char *r = strrchr(line, ')');
+        unsigned long ut = 0, st = 0;
+        if (r &&
+            sscanf(r + 2, "%*c %*d %*d %*d %*d %*d %*u %*u %*u %*u %*u %lu %lu", &ut, &st) == 2)
+            s.cpu_s = (double)(ut + st) / (double)sysconf(_SC_CLK_TCK), s.ok = 1;
+    }
+    fclose(f);
+    snprintf(p, sizeof p, "/proc/%d/status", pid);
+    f = fopen(p, "r");
+    while (f && fgets(line, sizeof line, f))
+        if (strncmp(line, "VmRSS:", 6) == 0)
+            s.rss_mb = strtod(line + 6, NULL) / 1024.0;
+    if (f)
+        fclose(f);
+    return s;
+}
+
+/* CPU seconds of each thread of pid, named by comm ("stride", "stride-sim0", ...). */
+typedef struct thread_cpu {
+    int n;
+    char name[16][20];
+    double cpu[16];
+} thread_cpu;
+
+static void sample_threads(int pid, thread_cpu *out)
+{
+    out->n = 0;
+    for (int tid = pid; out->n < 16 && tid < pid + 64; tid++) {
+        char p[96], line[1024];
+        snprintf(p, sizeof p, "/proc/%d/task/%d/stat", pid, tid);
+        FILE *f = fopen(p, "r");
+        if (!f)
+            continue;
+        unsigned long ut = 0, st = 0;
+        const char *l = fgets(line, sizeof line, f), *a = l ? strchr(line, '(') : NULL;
+        const char *b = l ? strrchr(line, ')') : NULL;
+        if (a && b &&
+            sscanf(b + 2, "%*c %*d %*d %*d %*d %*d %*u %*u %*u %*u %*u %lu %lu", &ut, &st) == 2) {
+            snprintf(out->name[out->n], sizeof out->name[0], "%.*s", (int)(b - a - 1), a + 1);
+            out->cpu[out->n++] = (double)(ut + st) / (double)sysconf(_SC_CLK_TCK);
+        }
+        fclose(f);
+    }
+}
+
+static double self_cpu(void)
+{
+    struct rusage ru;
+    getrusage(RUSAGE_SELF, &ru);
+    return (double)ru.ru_utime.tv_sec + (double)ru.ru_utime.tv_usec * 1e-6 +
+           (double)ru.ru_stime.tv_sec + (double)ru.ru_stime.tv_usec * 1e-6;
+}
+
+static void usage(FILE *out)
+{
+    fprintf(out, "usage: stride-client [options]\n\n"
+                 "Reference pose.v1 client: connects, reads hello, receives frames, acks, steers\n"
+                 "from a script or stdin, prints joint world positions (JSON lines) rebuilt from\n"
+                 "the hello skeleton. With --clients N it is a load generator.\n\n"
+                 "  --host ADDR        server address (default 127.0.0.1)\n"
+                 "  --port N           server port (default 8080)\n"
+                 "  --path P           WebSocket path (default /ws)\n"
+                 "  --script FILE      commands to run ('-' = stdin; see the top of the source)\n"
+                 "  --format F         binary (default) or json frames\n"
+                 "  --print-every N    print every Nth frame's joints (default 9, 0 = never)\n"
+                 "  --duration S       stop after S seconds of measurement\n"
+                 "  --clients N        load mode: N connections\n"
+                 "  --warmup S         load mode: seconds between all-connected and measuring (1)\n"
+                 "  --steer S          load mode: new random heading every ~S s per client (2)\n"
+                 "  --server-pid PID   load mode: also sample that process's CPU and memory\n"
+                 "  --report           load mode: print the figures as one JSON object on stdout\n"
+                 "  --quiet            no per-frame output\n"
+                 "  --verbose          libwebsockets notices and server messages\n");
+}
+
+int main(int argc, char **argv)
+{
+    static const struct option lo[] = {
+        {"host", required_argument, NULL, 'H'},
+        {"port", required_argument, NULL, 'p'},
+        {"path", required_argument, NULL, 'P'},
+        {"script", required_argument, NULL, 's'},
+        {"format", required_argument, NULL, 'f'},
+        {"print-every", required_argument, NULL, 'e'},
+        {"duration", required_argument, NULL, 'd'},
+        {"clients", required_argument, NULL, 'c'},
+        {"warmup", required_argument, NULL, 'w'},
+        {"steer", required_argument, NULL, 'S'},
+        {"server-pid", required_argument, NULL, 'k'},
+        {"report", no_argument, NULL, 'r'},
+        {"quiet", no_argument, NULL, 'q'},
+        {"verbose", no_argument, NULL, 'v'},
+        {"help", no_argument, NULL, 'h'},
+        {NULL, 0, NULL, 0},
+    };
+    int ch;
+    while ((ch = getopt_long(argc, argv, "h", lo, NULL)) != -1) {
+        switch (ch) {
+        case 'H':
+            opt.host = optarg;
+            break;
+        case 'p':
+            opt.port = atoi(optarg);
+            break;
+        case 'P':
+            opt.path = optarg;
+            break;
+        case 's':
+            opt.script_file = optarg;
+            break;
+        case 'f':
+            opt.format = optarg;
+            break;
+        case 'e':
+            opt.print_every = atoi(optarg);
+            break;
+        case 'd':
+            opt.duration = atof(optarg);
+            break;
+        case 'c':
+            opt.nclients = atoi(optarg);
+            break;
+        case 'w':
+            opt.warmup = atof(optarg);
+            break;
+        case 'S':
+            opt.steer_s = atof(optarg);
+            break;
+        case 'k':
+            opt.server_pid = atoi(optarg);
+            break;
+        case 'r':
+            opt.report = 1;
+            break;
+        case 'q':
+            opt.quiet = 1;
+            break;
+        case 'v':
+            opt.verbose = 1;
+            break;
+        case 'h':
+            usage(stdout);
+            return 0;
+        default:
+            usage(stderr);
+            return 2;
+        }
+    }
+    if (optind < argc || opt.nclients < 1 || opt.port <= 0 ||
+        (strcmp(opt.format, "binary") != 0 && strcmp(opt.format, "json") != 0)) {
+        usage(stderr);
+        return 2;
+    }
+    if (opt.nclients == 1)
+        opt.warmup = 0;
+    int use_stdin = opt.script_file && strcmp(opt.script_file, "-") == 0;
+    if (opt.script_file && !use_stdin) {
+        FILE *f = fopen(opt.script_file, "r");
+        if (!f) {
+            fprintf(stderr, "stride-client: %s: %s\n", opt.script_file, strerror(errno));
+            return 1;
+        }
+        char buf[1024];
+        while (fgets(buf, sizeof buf, f)) {
+            char **ns = realloc(script, (size_t)(nscript + 1) * sizeof *script);
+            if (!ns)
+                break;
+            script = ns;
+            script[nscript++] = strdup(buf);
+        }
+        fclose(f);
+    }
+    conns = calloc((size_t)opt.nclients, sizeof *conns);
+    gap_hist = calloc(GAP_BINS, sizeof *gap_hist);
+    for (int i = 0; conns && i < opt.nclients; i++)
+        conns[i].rx = malloc(RX_MAX);
+    if (!conns || !gap_hist)
+        return 1;
+
+    lws_set_log_level(opt.verbose ? (LLL_ERR | LLL_WARN | LLL_NOTICE) : LLL_ERR, NULL);
+    struct lws_context_creation_info info;
+    memset(&info, 0, sizeof info);
+    info.port = CONTEXT_PORT_NO_LISTEN;
+    info.protocols = protocols;
+    info.fd_limit_per_thread = (unsigned)opt.nclients + 64;
+    ctx = lws_create_context(&info);
+    if (!ctx)
+        return 1;
+    signal(SIGINT, SIG_IGN);
+
+    pthread_t reader;
+    if (use_stdin)
+        pthread_create(&reader, NULL, stdin_reader, NULL);
+
+    proc_sample srv_idle = opt.server_pid ? sample_proc(opt.server_pid) : (proc_sample){0, 0, 0};
+    t_start = now_s();
+    lws_sul_schedule(ctx, 0, &sul_tick, tick, 1);
+    proc_sample srv0 = {0, 0, 0};
+    thread_cpu th0 = {0}, th1 = {0};
+    double cpu0 = 0, measured_at = 0;
+    int sampled = 0;
+    while (!interrupted && lws_service(ctx, 0) >= 0) {
+        double now = now_s();
+        if (!sampled && window_start > 0 && now >= window_start) {
+            sampled = 1;
+            srv0 = opt.server_pid ? sample_proc(opt.server_pid) : srv0;
+            if (opt.server_pid)
+                sample_threads(opt.server_pid, &th0);
+            cpu0 = self_cpu();
+            measured_at = now;
+        }
+        if (sampled == 1 && window_end > 0 && now >= window_end) {
+            sampled = 2;
+            proc_sample srv1 = opt.server_pid ? sample_proc(opt.server_pid) : srv0;
+            double span = now - measured_at, cpu = self_cpu() - cpu0;
+            if (opt.server_pid) {
+                sample_threads(opt.server_pid, &th1);
+                for (int k = 0; k < th1.n && k < th0.n; k++)
+                    th1.cpu[k] = (th1.cpu[k] - th0.cpu[k]) / span;
+            }
+            srv0.cpu_s = srv1.ok ? (srv1.cpu_s - srv0.cpu_s) / span : -1;
+            srv0.rss_mb = srv1.rss_mb;
+            cpu0 = cpu / span;
+        }
+    }
+    lws_context_destroy(ctx);
+
+    if (opt.nclients > 1 || opt.report) {
+        double *fps = calloc((size_t)opt.nclients, sizeof *fps);
+        uint64_t missing = 0, resync = 0;
+        int with_missing = 0, nfps = 0, no_hello = 0;
+        double span = window_end - window_start;
+        for (int i = 0; i < opt.nclients; i++) {
+            conn *c = &conns[i];
+            if (!c->hello_ok)
+                no_hello++;
+            if (c->frames_window)
+                fps[nfps++] = (double)c->frames_window / span;
+            missing += c->missing;
+            resync += c->resync;
+            with_missing += c->missing > 0;
+        }
+        qsort(fps, (size_t)nfps, sizeof *fps, cmp_double);
+        double period_ms = 1000.0 / 36.0;
+        double p50 = gap_quantile(0.5), p99 = gap_quantile(0.99), p999 = gap_quantile(0.999);
+        double gmax = 0;
+        for (int i = 0; i < opt.nclients; i++)
+            gmax = fmax(gmax, conns[i].max_gap * 1e3);
+        double per_session_mb =
+            opt.server_pid && sampled == 2 ? (srv0.rss_mb - srv_idle.rss_mb) / opt.nclients : -1;
+        fprintf(stderr,
+                "clients %d (%s), measured %.1f s, connect failures %d, no hello %d\n"
+                "  per-client FPS: min %.2f  p1 %.2f  p50 %.2f  max %.2f\n"
+                "  inter-frame gap ms: p50 %.2f  p99 %.2f  p99.9 %.2f  max %.2f"
+                "  (p99 = %.2f frame periods at 36 FPS)\n"
+                "  frames missing (seq gaps): %llu over %d clients, resync flags %llu\n"
+                "  load generator CPU: %.1f%% of one core\n",
+                opt.nclients, opt.format, span, failed, no_hello, nfps ? fps[0] : 0,
+                nfps ? fps[nfps / 100] : 0, nfps ? fps[nfps / 2] : 0, nfps ? fps[nfps - 1] : 0, p50,
+                p99, p999, gmax, p99 / period_ms, (unsigned long long)missing, with_missing,
+                (unsigned long long)resync, cpu0 * 100);
+        if (opt.server_pid)
+            fprintf(stderr,
+                    "  server CPU: %.1f%% of one core, RSS %.1f MB (idle %.1f MB, %.1f KB per "
+                    "session)\n",
+                    srv0.cpu_s * 100, srv0.rss_mb, srv_idle.rss_mb, per_session_mb * 1024);
+        if (opt.server_pid && th1.n) {
+            fprintf(stderr, "  server threads:");
+            for (int k = 0; k < th1.n; k++)
+                fprintf(stderr, " %s %.1f%%", th1.name[k], th1.cpu[k] * 100);
+            fprintf(stderr, "\n");
+        }
+        if (opt.report)
+            printf("{\"clients\":%d,\"format\":\"%s\",\"seconds\":%.2f,\"connect_failures\":%d,"
+                   "\"fps_min\":%.3f,\"fps_p50\":%.3f,\"fps_max\":%.3f,\"gap_p50_ms\":%.3f,"
+                   "\"gap_p99_ms\":%.3f,\"gap_p999_ms\":%.3f,\"gap_max_ms\":%.3f,"
+                   "\"missing\":%llu,\"clients_missing\":%d,\"client_cpu\":%.4f,"
+                   "\"server_cpu\":%.4f,\"server_rss_mb\":%.2f,\"server_idle_rss_mb\":%.2f,"
+                   "\"server_kb_per_session\":%.2f}\n",
+                   opt.nclients, opt.format, span, failed, nfps ? fps[0] : 0,
+                   nfps ? fps[nfps / 2] : 0, nfps ? fps[nfps - 1] : 0, p50, p99, p999, gmax,
+                   (unsigned long long)missing, with_missing, cpu0,
+                   opt.server_pid ? srv0.cpu_s : -1, srv0.rss_mb, srv_idle.rss_mb,
+                   per_session_mb * 1024);
+        free(fps);
+    }
+    int code = conns[0].close_code;
+    for (int i = 0; i < opt.nclients; i++) {
+        for (int k = 0; k < conns[i].oq_len; k++)
+            free(conns[i].outq[(conns[i].oq_head + k) % OUTQ]);
+        free(conns[i].rx);
+    }
+    free(conns);
+    free(gap_hist);
+    for (int i = 0; i < nscript; i++)
+        free(script[i]);
+    free(script);
+    if (opt.nclients == 1 && code && code != 1000 && code != 1001) {
+        fprintf(stderr, "stride-client: closed by the server with code %d\n", code);
+        return 1;
+    }
+    return failed ? 1 : 0;
+}
