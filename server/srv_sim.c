@@ -29,6 +29,7 @@
 enum {
     SIM_PHASES = 4,              /* phase groups per frame period */
     SIM_SLACK_NS = 1000000,      /* sessions due within 1 ms are stepped together */
+    SIM_FLUSH_NS = 1000000,      /* longest a published frame waits for its outbox event */
     SIM_IDLE_WAIT_NS = 200000000 /* heartbeat period when nothing is due */
 };
 
@@ -433,8 +434,16 @@ static void *worker_main(void *arg)
         if (stop)
             break;
 
-        uint64_t start = srv_clock_ns(), now = start;
+        uint64_t start = srv_clock_ns(), now = start, flushed = start;
         while (w->nheap && w->heap[0]->due_ns <= now + SIM_SLACK_NS) {
+            /* Hand over what is ready at least every millisecond: under load this loop may
+             * never run dry, and frames must not wait for it. */
+            if (now - flushed >= SIM_FLUSH_NS) {
+                flush_events(w);
+                atomic_fetch_add_explicit(&w->busy_ns, now - start, memory_order_relaxed);
+                atomic_store_explicit(&w->heartbeat_ns, now, memory_order_relaxed);
+                flushed = start = now;
+            }
             srv_session *s = w->heap[0];
             if (step_session(w, s, now)) {
                 heap_pop_top(w);
