@@ -72,7 +72,7 @@ typedef struct conn {
     double script_next;
     uint32_t msg_seq;
     /* stats */
-    uint64_t frames, frames_window, missing, resync;
+    uint64_t frames, frames_window, missing, missing_window, resync;
     double first_at, last_at, window_first, window_last, max_gap;
     double next_steer;
 } conn;
@@ -206,8 +206,12 @@ static void print_frame(const proto_frame *f)
 
 static void on_frame(conn *c, const proto_frame *f, double now)
 {
-    if (c->frames && f->seq > (uint32_t)c->last_seq + 1)
+    int in_window = window_start > 0 && now >= window_start && now < window_end;
+    if (c->frames && f->seq > (uint32_t)c->last_seq + 1) {
         c->missing += f->seq - (uint32_t)c->last_seq - 1;
+        if (in_window)
+            c->missing_window += f->seq - (uint32_t)c->last_seq - 1;
+    }
     if (f->flags & PROTO_FLAG_RESYNC)
         c->resync++;
     double gap = c->frames ? now - c->last_at : 0.0;
@@ -216,7 +220,7 @@ static void on_frame(conn *c, const proto_frame *f, double now)
     c->frames++;
     c->last_at = now;
     c->last_seq = f->seq;
-    if (now >= window_start && now < window_end && window_start > 0) {
+    if (in_window) {
         if (c->frames_window && gap > 0) {
             size_t bin = (size_t)(gap * 1e6 / GAP_BIN_US);
             gap_hist[bin < GAP_BINS ? bin : GAP_BINS - 1]++;
@@ -755,7 +759,7 @@ int main(int argc, char **argv)
 
     if (opt.nclients > 1 || opt.report) {
         double *fps = calloc((size_t)opt.nclients, sizeof *fps);
-        uint64_t missing = 0, resync = 0;
+        uint64_t missing = 0, resync = 0, missing_w = 0;
         int with_missing = 0, nfps = 0, no_hello = 0;
         double span = window_end - window_start;
         for (int i = 0; i < opt.nclients; i++) {
@@ -765,8 +769,9 @@ int main(int argc, char **argv)
             if (c->frames_window)
                 fps[nfps++] = (double)c->frames_window / span;
             missing += c->missing;
+            missing_w += c->missing_window;
             resync += c->resync;
-            with_missing += c->missing > 0;
+            with_missing += c->missing_window > 0;
         }
         qsort(fps, (size_t)nfps, sizeof *fps, cmp_double);
         double period_ms = 1000.0 / 36.0;
@@ -781,12 +786,13 @@ int main(int argc, char **argv)
                 "  per-client FPS: min %.2f  p1 %.2f  p50 %.2f  max %.2f\n"
                 "  inter-frame gap ms: p50 %.2f  p99 %.2f  p99.9 %.2f  max %.2f"
                 "  (p99 = %.2f frame periods at 36 FPS)\n"
-                "  frames missing (seq gaps): %llu over %d clients, resync flags %llu\n"
+                "  frames missing (seq gaps) while measuring: %llu over %d clients (%llu in the "
+                "whole run), resync flags %llu\n"
                 "  load generator CPU: %.1f%% of one core\n",
                 opt.nclients, opt.format, span, failed, no_hello, nfps ? fps[0] : 0,
                 nfps ? fps[nfps / 100] : 0, nfps ? fps[nfps / 2] : 0, nfps ? fps[nfps - 1] : 0, p50,
-                p99, p999, gmax, p99 / period_ms, (unsigned long long)missing, with_missing,
-                (unsigned long long)resync, cpu0 * 100);
+                p99, p999, gmax, p99 / period_ms, (unsigned long long)missing_w, with_missing,
+                (unsigned long long)missing, (unsigned long long)resync, cpu0 * 100);
         if (opt.server_pid)
             fprintf(stderr,
                     "  server CPU: %.1f%% of one core, RSS %.1f MB (idle %.1f MB, %.1f KB per "
@@ -802,12 +808,13 @@ int main(int argc, char **argv)
             printf("{\"clients\":%d,\"format\":\"%s\",\"seconds\":%.2f,\"connect_failures\":%d,"
                    "\"fps_min\":%.3f,\"fps_p50\":%.3f,\"fps_max\":%.3f,\"gap_p50_ms\":%.3f,"
                    "\"gap_p99_ms\":%.3f,\"gap_p999_ms\":%.3f,\"gap_max_ms\":%.3f,"
-                   "\"missing\":%llu,\"clients_missing\":%d,\"client_cpu\":%.4f,"
+                   "\"missing\":%llu,\"missing_whole_run\":%llu,\"clients_missing\":%d,"
+                   "\"client_cpu\":%.4f,"
                    "\"server_cpu\":%.4f,\"server_rss_mb\":%.2f,\"server_idle_rss_mb\":%.2f,"
                    "\"server_kb_per_session\":%.2f}\n",
                    opt.nclients, opt.format, span, failed, nfps ? fps[0] : 0,
                    nfps ? fps[nfps / 2] : 0, nfps ? fps[nfps - 1] : 0, p50, p99, p999, gmax,
-                   (unsigned long long)missing, with_missing, cpu0,
+                   (unsigned long long)missing_w, (unsigned long long)missing, with_missing, cpu0,
                    opt.server_pid ? srv0.cpu_s : -1, srv0.rss_mb, srv_idle.rss_mb,
                    per_session_mb * 1024);
         free(fps);
