@@ -88,8 +88,18 @@ int skel_dof_index(const char *name);     /* DOF name -> index, or -1 */
 /* Forward kinematics of one frame. */
 void skel_fk(const double dof[SKEL_NDOF], skel_pose *out);
 
+/* Local rotation of joint j (0 <= j < SKEL_NJOINTS) in a frame: the elementary rotations of
+ * the joint's order, with its DOFs where it has them and its fixed values elsewhere. */
+void skel_local_rotation(int j, const double dof[SKEL_NDOF], double R[9]);
+
+/* World position of joint j's End Site (meaningful for joints with has_end). */
+void skel_end_site(const skel_pose *pose, int j, double out[3]);
+
 /* Foot points of one side in world coordinates: the ankle (foot joint), the heel (a point
- * under the ankle at sole height) and the toe tip (toes End Site). */
+ * under the ankle at sole height) and the toe (under the toes End Site at sole height). Both
+ * sole points are fixed in their joint's frame and lie on the floor when the foot is flat, as
+ * measured on the training data (skel.c), so their height above the ground is the contact
+ * and penetration height. */
 typedef struct skel_foot {
     double ankle[3], heel[3], toe[3];
 } skel_foot;
