@@ -1,12 +1,199 @@
-/* cmd_metrics.c - `stride metrics`: placeholder until its issue lands; says so and fails. */
+/* cmd_metrics.c - `stride metrics`: motion-quality figures of BVH files as JSON.
+ *
+ * Each file is read with the data skeleton (centimetres), reduced to 31 DOF (core/retarget.h),
+ * optionally resampled, and measured with core/metrics.h. One file prints one JSON object;
+ * several print an array. Exit status: 0, 1 when a file cannot be read or measured, 2 for
+ * usage errors.
+ */
+#include <errno.h>
 #include <stdio.h>
+#include <stdlib.h>
+#include <string.h>
 
+#include <jansson.h>
+
+#include "clip.h"
+#include "clipio.h"
 #include "commands.h"
+#include "metrics.h"
+
+static void usage(FILE *out)
+{
+    fprintf(out, "usage: stride metrics FILE.bvh... [--fps F] [--interp linear|cubic] [--json]\n"
+                 "\n"
+                 "Prints motion-quality figures (research/locomotion.md section 4) of BVH files\n"
+                 "with the data skeleton (centimetres, e.g. data/mocap/*.bvh or files written by\n"
+                 "stride) as JSON: M2 skating, M4 penetration and floating, M7 jitter, M9 steps,\n"
+                 "mean speed, and the error of the 31-DOF reduction.\n"
+                 "\n"
+                 "options:\n"
+                 "  --fps F            resample to F frames per second first (1..1000)\n"
+                 "  --interp linear|cubic  resampling interpolation (default cubic)\n"
+                 "  --json             JSON output (the default; accepted for scripts)\n"
+                 "  -h, --help         this help\n");
+}
+
+static json_t *jreal(double v)
+{
+    return json_real(v);
+}
+
+/* The reduction error summary: worst and mean over the foot points, worst over all. */
+static json_t *reduction_json(const retarget_stats *st)
+{
+    static const int feet[] = {SKEL_J_FOOT_L,     SKEL_J_FOOT_R,         SKEL_J_TOES_L,
+                               SKEL_J_TOES_R,     RETARGET_P_END_TOES_L, RETARGET_P_END_TOES_R,
+                               RETARGET_P_HEEL_L, RETARGET_P_HEEL_R,     RETARGET_P_TOE_L,
+                               RETARGET_P_TOE_R};
+    double feet_max = 0, feet_mean = 0, all_max = 0;
+    for (size_t i = 0; i < sizeof feet / sizeof feet[0]; i++) {
+        feet_max = st->max[feet[i]] > feet_max ? st->max[feet[i]] : feet_max;
+        feet_mean += st->mean[feet[i]] / (double)(sizeof feet / sizeof feet[0]);
+    }
+    for (int p = 0; p < RETARGET_NPOINTS; p++)
+        all_max = st->max[p] > all_max ? st->max[p] : all_max;
+    return json_pack("{s:o, s:o, s:o}", "feet_max_mm", jreal(1000 * feet_max), "feet_mean_mm",
+                     jreal(1000 * feet_mean), "all_points_max_mm", jreal(1000 * all_max));
+}
+
+static json_t *result_json(const char *path, const metrics_result *r, const char *resampled,
+                           const retarget_stats *st)
+{
+    json_t *o = json_pack("{s:s, s:i, s:o, s:o, s:s, s:s}", "file", path, "frames", r->frames,
+                          "fps", jreal(r->fps), "duration_s", jreal(r->duration), "resampled",
+                          resampled, "stance", r->stance_from_flags ? "flags" : "estimated");
+    json_object_set_new(o, "skating",
+                        json_pack("{s:o, s:o, s:i}", "ratio", jreal(r->skating_ratio),
+                                  "slide_mm_per_contact_frame", jreal(r->slide_mm_per_contact),
+                                  "contact_transitions", r->contact_transitions));
+    json_object_set_new(o, "penetration",
+                        json_pack("{s:o, s:o, s:o}", "mean_mm", jreal(r->pen_mean_mm), "max_mm",
+                                  jreal(r->pen_max_mm), "share_over_1cm",
+                                  jreal(r->pen_share_over_1cm)));
+    json_object_set_new(o, "floating",
+                        json_pack("{s:o, s:o, s:i}", "mean_mm", jreal(r->float_mean_mm), "max_mm",
+                                  jreal(r->float_max_mm), "stance_frames", r->float_frames));
+    json_object_set_new(
+        o, "jitter",
+        json_pack("{s:o, s:o, s:o, s:o, s:o, s:o, s:o, s:o}", "accel_mean_m_s2",
+                  jreal(r->accel_mean), "accel_p99_m_s2", jreal(r->accel_p99), "accel_max_m_s2",
+                  jreal(r->accel_max), "jerk_mean_m_s3", jreal(r->jerk_mean), "jerk_p99_m_s3",
+                  jreal(r->jerk_p99), "jerk_max_m_s3", jreal(r->jerk_max), "local_accel_mean_m_s2",
+                  jreal(r->local_accel_mean), "local_accel_p99_m_s2", jreal(r->local_accel_p99)));
+    json_object_set_new(
+        o, "gait",
+        json_pack("{s:i, s:o, s:o, s:o, s:o, s:o}", "steps", r->steps, "step_time_s",
+                  jreal(r->step_time_mean), "step_time_sd_s", jreal(r->step_time_sd),
+                  "step_length_m", jreal(r->step_length_mean), "step_width_m",
+                  jreal(r->step_width_mean), "cadence_steps_per_min", jreal(r->cadence)));
+    json_object_set_new(o, "speed_mean_m_s", jreal(r->speed_mean));
+    if (r->stance_from_flags)
+        json_object_set_new(o, "lock",
+                            json_pack("{s:i, s:o, s:o, s:o, s:o}", "intervals", r->lock_intervals,
+                                      "drift_mean_mm", jreal(r->lock_drift_mean_mm), "drift_max_mm",
+                                      jreal(r->lock_drift_max_mm), "vert_mean_mm",
+                                      jreal(r->lock_vert_mean_mm), "vert_max_mm",
+                                      jreal(r->lock_vert_max_mm)));
+    json_object_set_new(o, "reduction", reduction_json(st));
+    return o;
+}
+
+/* Measures one file; returns its JSON object or NULL after printing why. */
+static json_t *measure(const char *path, double fps, clip_interp interp)
+{
+    clip c, r;
+    retarget_stats st;
+    char why[512];
+    if (clipio_load_bvh(path, &c, &st, why, sizeof why) != 0) {
+        fprintf(stderr, "stride metrics: %s\n", why);
+        return NULL;
+    }
+    const clip *use = &c;
+    st_error err = {0};
+    if (fps > 0) {
+        if (clip_resample(&c, fps, interp, &r, &err) != ST_OK) {
+            fprintf(stderr, "stride metrics: %s: %s\n", path, err.msg);
+            clip_release(&c);
+            return NULL;
+        }
+        use = &r;
+    }
+    metrics_result m;
+    st_status s = metrics_compute(use->frames, use->nframes, use->fps, NULL, &m, &err);
+    if (use != &c)
+        clip_release(&r);
+    clip_release(&c);
+    if (s != ST_OK) {
+        fprintf(stderr, "stride metrics: %s: %s\n", path, err.msg);
+        return NULL;
+    }
+    const char *how = fps > 0 ? (interp == CLIP_CUBIC ? "cubic" : "linear") : "no";
+    return result_json(path, &m, how, &st);
+}
+
+static int parse_fps(const char *s, double *fps)
+{
+    char *end;
+    errno = 0;
+    double v = strtod(s, &end);
+    if (errno != 0 || end == s || *end != '\0' || !(v >= 1.0 && v <= 1000.0))
+        return -1;
+    *fps = v;
+    return 0;
+}
 
 int cmd_metrics(int argc, char **argv)
 {
-    (void)argc;
-    (void)argv;
-    fprintf(stderr, "stride metrics: not built yet in this version\n");
-    return 1;
+    double fps = 0;
+    clip_interp interp = CLIP_CUBIC;
+    const char **files = calloc((size_t)argc, sizeof *files);
+    int nfiles = 0;
+    for (int i = 1; i < argc; i++) {
+        const char *a = argv[i];
+        if (strcmp(a, "-h") == 0 || strcmp(a, "--help") == 0) {
+            usage(stdout);
+            free(files);
+            return 0;
+        } else if (strcmp(a, "--json") == 0) {
+            continue;
+        } else if (strcmp(a, "--fps") == 0 && i + 1 < argc && parse_fps(argv[i + 1], &fps) == 0) {
+            i++;
+        } else if (strcmp(a, "--interp") == 0 && i + 1 < argc &&
+                   (strcmp(argv[i + 1], "linear") == 0 || strcmp(argv[i + 1], "cubic") == 0)) {
+            interp = strcmp(argv[++i], "linear") == 0 ? CLIP_LINEAR : CLIP_CUBIC;
+        } else if (a[0] == '-' && a[1] != '\0') {
+            fprintf(stderr, "stride metrics: bad option or value: %s\n\n", a);
+            usage(stderr);
+            free(files);
+            return 2;
+        } else {
+            files[nfiles++] = a;
+        }
+    }
+    if (nfiles == 0) {
+        fprintf(stderr, "stride metrics: no BVH file given\n\n");
+        usage(stderr);
+        free(files);
+        return 2;
+    }
+    json_t *all = json_array();
+    int failed = 0;
+    for (int i = 0; i < nfiles; i++) {
+        json_t *o = measure(files[i], fps, interp);
+        if (o)
+            json_array_append_new(all, o);
+        else
+            failed = 1;
+    }
+    free(files);
+    if (json_array_size(all) > 0) {
+        json_t *doc = nfiles == 1 ? json_array_get(all, 0) : all;
+        char *text = json_dumps(doc, JSON_INDENT(2) | JSON_REAL_PRECISION(6) | JSON_PRESERVE_ORDER);
+        if (text) {
+            printf("%s\n", text);
+            free(text);
+        }
+    }
+    json_decref(all);
+    return failed ? 1 : 0;
 }

@@ -445,6 +445,44 @@ static void test_flat_stance_soles_on_the_floor(void)
     CHECK(fabs(heel / n) < 0.005 && fabs(toe / n) < 0.005);
 }
 
+/* tests/fixtures/bvh/written_16_15_30f.bvh is the writer's output for the first 30 frames of
+ * 16_15 (also read by three.js in tests/node/bvh_three.test.mjs). It has today's layout and
+ * reproduces the original within the reduction error. */
+static void test_written_fixture(void)
+{
+    size_t len;
+    char *text = fixture_read_fixture("bvh/written_16_15_30f.bvh", &len);
+    bvh w, now;
+    st_error err = {0};
+    CHECK_EQ_INT(bvh_parse(text, len, &w, &err), ST_OK);
+    free(text);
+    clip a;
+    CHECK_EQ_INT(retarget_from_bvh(&data[0], RETARGET_UNIT_CM, &a, NULL, NULL), ST_OK);
+    CHECK_EQ_INT(retarget_to_bvh(&a, RETARGET_UNIT_CM, &now, NULL), ST_OK);
+    CHECK_EQ_INT(w.nframes, 30);
+    CHECK_EQ_INT(w.njoints, now.njoints);
+    for (int j = 0; j < w.njoints && j < now.njoints; j++)
+        CHECK(memcmp(&w.joints[j], &now.joints[j], sizeof w.joints[j]) == 0);
+    retarget_map mw, md;
+    CHECK_EQ_INT(retarget_map_bvh(&w, RETARGET_UNIT_CM, &mw, NULL), ST_OK);
+    retarget_map_bvh(&data[0], RETARGET_UNIT_CM, &md, NULL);
+    double worst = 0;
+    for (int f = 0; f < 30; f++) {
+        skel_pose pw, pd;
+        double xw[RETARGET_NPOINTS][3], xd[RETARGET_NPOINTS][3];
+        retarget_source_pose(&w, &mw, f, &pw);
+        retarget_source_pose(&data[0], &md, f, &pd);
+        retarget_points(&pw, xw);
+        retarget_points(&pd, xd);
+        for (int p = 0; p < RETARGET_NPOINTS; p++)
+            worst = fmax(worst, dist(xw[p], xd[p]));
+    }
+    CHECK(worst > 0 && worst < 0.012);
+    clip_release(&a);
+    bvh_release(&w);
+    bvh_release(&now);
+}
+
 int main(void)
 {
     load_data();
@@ -458,6 +496,7 @@ int main(void)
     RUN(test_written_file_is_standard);
     RUN(test_round_trip_within_1mm);
     RUN(test_flat_stance_soles_on_the_floor);
+    RUN(test_written_fixture);
     for (int c = 0; c < 4; c++)
         bvh_release(&data[c]);
     return test_summary();
