@@ -172,7 +172,7 @@ static int tok_count(const token *t, long max, long *v)
 static st_status expect_numbers(parser *ps, double *v, int n, const char *what)
 {
     for (int i = 0; i < n; i++) {
-        token t;
+        token t = {0};
         st_status s = next_token(ps, &t);
         if (s != ST_OK)
             return s;
@@ -203,7 +203,7 @@ static int tok_channel(const token *t)
 
 static st_status expect_word(parser *ps, const char *word, const char *context)
 {
-    token t;
+    token t = {0};
     st_status s = next_token(ps, &t);
     if (s != ST_OK)
         return s;
@@ -274,8 +274,8 @@ static st_status add_joint(parser *ps, int parent, int line, int *index)
 static st_status parse_channels(parser *ps, int ji, const token *kw)
 {
     bvh_joint *j = &ps->b->joints[ji];
-    token t;
-    long count;
+    token t = {0};
+    long count = 0;
     st_status s = next_token(ps, &t);
     if (s != ST_OK)
         return s;
@@ -335,7 +335,7 @@ static st_status parse_body(parser *ps, int ji)
 {
     int have_offset = 0, have_channels = 0, children = 0;
     for (;;) {
-        token t;
+        token t = {0};
         st_status s = next_token(ps, &t);
         if (s != ST_OK)
             return s;
@@ -363,7 +363,7 @@ static st_status parse_body(parser *ps, int ji)
                 return s;
             have_channels = 1;
         } else if (tok_is(&t, "JOINT")) {
-            int child;
+            int child = 0;
             if ((s = add_joint(ps, ji, t.line, &child)) != ST_OK ||
                 (s = parse_name(ps, "JOINT", ps->b->joints[child].name)) != ST_OK ||
                 (s = check_unique_name(ps, child, t.line)) != ST_OK ||
@@ -392,9 +392,11 @@ static st_status parse_body(parser *ps, int ji)
     }
 }
 
+/* Locals below are zero-initialised although every path sets them before use: the static
+ * analyser cannot see that st_fail() never returns ST_OK. */
 static st_status parse_hierarchy(parser *ps)
 {
-    token t;
+    token t = {0};
     st_status s;
     if ((s = next_token(ps, &t)) != ST_OK)
         return s;
@@ -404,7 +406,7 @@ static st_status parse_hierarchy(parser *ps)
         return s;
     if (!tok_is(&t, "ROOT"))
         return st_fail(ps->err, ST_EPARSE, t.line, "expected ROOT, got " TOKF, TOKA(&t));
-    int root;
+    int root = 0;
     if ((s = add_joint(ps, -1, t.line, &root)) != ST_OK ||
         (s = parse_name(ps, "ROOT", ps->b->joints[root].name)) != ST_OK ||
         (s = parse_body(ps, root)) != ST_OK)
@@ -419,7 +421,7 @@ static st_status parse_hierarchy(parser *ps)
 /* Reads "Key: value" where the value may be glued to the colon ("Frames:117"). */
 static st_status keyword_value(parser *ps, const char *key, token *value)
 {
-    token t;
+    token t = {0};
     st_status s = next_token(ps, &t);
     if (s != ST_OK)
         return s;
@@ -453,7 +455,7 @@ static st_status rest_of_line_empty(parser *ps, const char *after)
 
 static st_status parse_motion_header(parser *ps)
 {
-    token t, v;
+    token t = {0}, v = {0};
     st_status s;
     if ((s = next_token(ps, &t)) != ST_OK)
         return s;
@@ -467,7 +469,7 @@ static st_status parse_motion_header(parser *ps)
 
     if ((s = keyword_value(ps, "Frames:", &v)) != ST_OK)
         return s;
-    long frames;
+    long frames = 0;
     if (!tok_count(&v, 999999999L, &frames))
         return st_fail(ps->err, ST_EPARSE, v.line,
                        "expected a frame count (an integer 1..%d) after 'Frames:', got " TOKF,
@@ -480,7 +482,7 @@ static st_status parse_motion_header(parser *ps)
     if ((s = expect_word(ps, "Frame", "(Frame Time:)")) != ST_OK ||
         (s = keyword_value(ps, "Time:", &v)) != ST_OK)
         return s;
-    double ft;
+    double ft = 0.0;
     if (!tok_double(&v, &ft))
         return st_fail(ps->err, ST_EPARSE, v.line,
                        "expected a number after 'Frame Time:', got " TOKF, TOKA(&v));
@@ -586,7 +588,7 @@ static st_status parse_frames(parser *ps)
             return s;
         next_line(lx, e);
     }
-    token t;
+    token t = {0};
     st_status s = next_token(ps, &t);
     if (s != ST_OK)
         return s;

@@ -88,12 +88,12 @@ void feat_advance(const double f[FEAT_DIM], double dt, double *x, double *z, dou
     *yaw += f[FEAT_YAW_RATE] * dt;
 }
 
-st_status feat_to_frames(const double *feat, int n, int ld, double fps, double x0, double z0,
-                         double yaw0, double *frames, st_error *err)
+st_status feat_to_frames(const double *feat, int n, int ld, double fps, const double start[3],
+                         double *frames, st_error *err)
 {
     if (!feat || !frames || n < 1 || ld < n || !(fps > 0.0 && isfinite(fps)))
         return st_fail(err, ST_EINVAL, 0, "features: n %d, ld %d, fps %g", n, ld, fps);
-    double x = x0, z = z0, yaw = yaw0, f[FEAT_DIM];
+    double x = start[0], z = start[1], yaw = start[2], f[FEAT_DIM];
     for (int t = 0; t < n; t++) {
         for (int d = 0; d < FEAT_DIM; d++)
             f[d] = feat[(size_t)d * (size_t)ld + (size_t)t];

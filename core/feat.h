@@ -61,8 +61,8 @@ void feat_frame_to_dof(const double f[FEAT_DIM], double x, double z, double yaw,
 void feat_advance(const double f[FEAT_DIM], double dt, double *x, double *z, double *yaw);
 
 /* The exact inverse of feat_from_clip: n frames (frame-major, n x SKEL_NDOF, caller-owned)
- * from n feature rows, with frame 0 at root (x0, z0) and heading yaw0. ST_OK or ST_EINVAL. */
-st_status feat_to_frames(const double *feat, int n, int ld, double fps, double x0, double z0,
-                         double yaw0, double *frames, st_error *err);
+ * from n feature rows, with frame 0's root at start = {x, z, yaw}. ST_OK or ST_EINVAL. */
+st_status feat_to_frames(const double *feat, int n, int ld, double fps, const double start[3],
+                         double *frames, st_error *err);
 
 #endif

@@ -448,7 +448,7 @@ st_status retarget_from_bvh(const bvh *b, double unit, clip *out, retarget_stats
                             st_error *err)
 {
     memset(out, 0, sizeof *out);
-    retarget_map map;
+    retarget_map map = {0};
     st_status s = retarget_map_bvh(b, unit, &map, err);
     if (s != ST_OK)
         return s;

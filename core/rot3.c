@@ -61,7 +61,7 @@ void rot3_to_euler(const char *order, const double R[9], const double *ref, doub
 {
     const double pi = 3.141592653589793238463;
     int i = rot3_axis_of(order[0]), j = rot3_axis_of(order[1]), k = rot3_axis_of(order[2]);
-    double s1[3];
+    double s1[3] = {0.0, 0.0, 0.0};
     first_solution(i, j, k, R, s1);
     if (!ref) {
         for (int n = 0; n < 3; n++)
@@ -69,7 +69,7 @@ void rot3_to_euler(const char *order, const double R[9], const double *ref, doub
         return;
     }
     /* The other solution: (a + pi, pi - b, c + pi). Pick whichever lands nearer ref. */
-    double s2[3];
+    double s2[3] = {0.0, 0.0, 0.0};
     s2[i] = s1[i] + pi;
     s2[j] = pi - s1[j];
     s2[k] = s1[k] + pi;

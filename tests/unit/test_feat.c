@@ -37,9 +37,8 @@ static double roundtrip_error(const clip *c)
     double *back = malloc((size_t)n * SKEL_NDOF * sizeof *back);
     CHECK_EQ_INT(feat_from_clip(c, feat, n, NULL), ST_OK);
     const double *f0 = clip_frame(c, 0);
-    CHECK_EQ_INT(feat_to_frames(feat, n, n, c->fps, f0[SKEL_ROOT_X], f0[SKEL_ROOT_Z],
-                                f0[SKEL_ROOT_YAW], back, NULL),
-                 ST_OK);
+    const double start[3] = {f0[SKEL_ROOT_X], f0[SKEL_ROOT_Z], f0[SKEL_ROOT_YAW]};
+    CHECK_EQ_INT(feat_to_frames(feat, n, n, c->fps, start, back, NULL), ST_OK);
     double worst = 0;
     for (int t = 0; t < n; t++)
         for (int d = 0; d < SKEL_NDOF; d++)
@@ -152,8 +151,9 @@ static void test_errors_and_names(void)
     double f[FEAT_DIM * 200], fr[SKEL_NDOF * 2];
     st_error err = {0};
     CHECK_EQ_INT(feat_from_clip(&data[0], f, 100, &err), ST_EINVAL);
-    CHECK_EQ_INT(feat_to_frames(f, 2, 1, 30, 0, 0, 0, fr, &err), ST_EINVAL);
-    CHECK_EQ_INT(feat_to_frames(f, 2, 2, 0, 0, 0, 0, fr, &err), ST_EINVAL);
+    const double start[3] = {0, 0, 0};
+    CHECK_EQ_INT(feat_to_frames(f, 2, 1, 30, start, fr, &err), ST_EINVAL);
+    CHECK_EQ_INT(feat_to_frames(f, 2, 2, 0, start, fr, &err), ST_EINVAL);
     CHECK(strcmp(feat_name(FEAT_VEL_FWD), "vel_fwd") == 0);
     CHECK(strcmp(feat_name(FEAT_JOINTS), "hip_l_flex") == 0);
     CHECK(strcmp(feat_name(FEAT_DIM - 1), "elbow_r_flex") == 0);
