@@ -1,23 +1,196 @@
-/* gp.c - kernels, kernel matrices, their gradients and GP prediction (see gp.h). */
+/* gp.c - kernels, kernel matrices, their gradients and GP prediction (see gp.h).
+ *
+ * The O(n^2) loops (distances, exps, the gradient pass) are written once as always-inline
+ * bodies over 4-wide vectors (GCC/Clang vector extensions) and instantiated twice: a generic
+ * build and an AVX2 build picked at run time. Both perform the same IEEE operations in the
+ * same order, so they produce the same bits; only the speed differs.
+ */
 #include "gp.h"
 
 #include <math.h>
+#include <stdint.h>
+#include <string.h>
 
 #include "mat.h"
+
+#if defined(__GNUC__) && !defined(__clang__)
+#pragma GCC diagnostic ignored "-Wpsabi" /* vectors stay inside this file, no ABI crossing */
+#endif
+
+#define GP__INLINE static inline __attribute__((always_inline))
+
+typedef double gp__v4 __attribute__((vector_size(32)));
+typedef long long gp__v4i __attribute__((vector_size(32)));
+
+static const double GP__LOG2E = 1.4426950408889634;
+static const double GP__LN2HI = 6.93147180369123816490e-01;
+static const double GP__LN2LO = 1.90821492927058770002e-10;
+static const double GP__SHIFT = 6755399441055744.0; /* 1.5 * 2^52: rounds to an integer */
+static const double GP__LO = -708.0, GP__HI = 709.0;
+
+/* e^r on |r| <= ln2/2: the Taylor polynomial of degree 12 (truncation below 2e-16
+ * relative), evaluated by Estrin's scheme: a short dependency chain keeps the pipelines full.
+ * T is double or gp__v4; the scalar and vector paths run the same operations. */
+#define GP__POLY(T, r, p)                                                                          \
+    do {                                                                                           \
+        T r2_ = (r) * (r), r4_ = r2_ * r2_, r8_ = r4_ * r4_;                                       \
+        T a0_ = (r) + 1.0, a1_ = (r) * (1.0 / 6.0) + 0.5;                                          \
+        T a2_ = (r) * (1.0 / 120.0) + 1.0 / 24.0, a3_ = (r) * (1.0 / 5040.0) + 1.0 / 720.0;        \
+        T a4_ = (r) * (1.0 / 362880.0) + 1.0 / 40320.0;                                            \
+        T a5_ = (r) * (1.0 / 39916800.0) + 1.0 / 3628800.0;                                        \
+        T b0_ = r2_ * a1_ + a0_, b1_ = r2_ * a3_ + a2_, b2_ = r2_ * a5_ + a4_;                     \
+        T c0_ = r4_ * b1_ + b0_, c1_ = r4_ * (1.0 / 479001600.0) + b2_;                            \
+        (p) = r8_ * c1_ + c0_;                                                                     \
+    } while (0)
+
+GP__INLINE double gp__exp1(double v)
+{
+    double x = v < GP__LO ? GP__LO : (v > GP__HI ? GP__HI : v);
+    double t = x * GP__LOG2E + GP__SHIFT;
+    double kd = t - GP__SHIFT;
+    uint64_t tb, sb;
+    memcpy(&tb, &t, sizeof tb);
+    memcpy(&sb, &GP__SHIFT, sizeof sb);
+    long long k = (long long)(tb - sb);
+    double r = (x - kd * GP__LN2HI) - kd * GP__LN2LO;
+    double p;
+    GP__POLY(double, r, p);
+    uint64_t scb = (uint64_t)(k + 1023) << 52;
+    double sc;
+    memcpy(&sc, &scb, sizeof sc);
+    return v < GP__LO ? 0.0 : p * sc;
+}
+
+GP__INLINE gp__v4 gp__exp4(gp__v4 v)
+{
+    const gp__v4 lo = {GP__LO, GP__LO, GP__LO, GP__LO}, hi = {GP__HI, GP__HI, GP__HI, GP__HI};
+    const gp__v4 shift = {GP__SHIFT, GP__SHIFT, GP__SHIFT, GP__SHIFT};
+    gp__v4i under = v<lo, over = v> hi;
+    gp__v4 x =
+        (gp__v4)(((gp__v4i)v & ~(under | over)) | ((gp__v4i)lo & under) | ((gp__v4i)hi & over));
+    gp__v4 t = x * GP__LOG2E + shift;
+    gp__v4 kd = t - shift;
+    gp__v4i k = (gp__v4i)t - (gp__v4i)shift;
+    gp__v4 r = (x - kd * GP__LN2HI) - kd * GP__LN2LO;
+    gp__v4 p;
+    GP__POLY(gp__v4, r, p);
+    gp__v4i scb = (k + 1023) << 52;
+    gp__v4 res = p * (gp__v4)scb;
+    return (gp__v4)((gp__v4i)res & ~under);
+}
+
+GP__INLINE gp__v4 gp__load(const double *p)
+{
+    gp__v4 v;
+    memcpy(&v, p, sizeof v);
+    return v;
+}
+
+GP__INLINE void gp__store(double *p, gp__v4 v)
+{
+    memcpy(p, &v, sizeof v);
+}
+
+GP__INLINE double gp__hsum(gp__v4 v)
+{
+    return (v[0] + v[1]) + (v[2] + v[3]);
+}
+
+static int gp__avx2(void)
+{
+#if defined(__x86_64__) && defined(__GNUC__)
+    return __builtin_cpu_supports("avx2");
+#else
+    return 0;
+#endif
+}
+
+#if defined(__x86_64__) && defined(__GNUC__)
+#define GP__AVX2      __attribute__((target("avx2")))
+#define GP__HAVE_AVX2 1
+#else
+#define GP__HAVE_AVX2 0
+#endif
+
+double gp_exp(double v)
+{
+    return gp__exp1(v);
+}
+
+/* ---- distances and RBF part --------------------------------------------------------------- */
+
+/* From points: r and e. From distances (x NULL): e only, r read. */
+GP__INLINE void gp__build_impl(const double *x, size_t ldx, size_t n, size_t q, double cg,
+                               double amp, double *r, double *e, size_t ld)
+{
+    for (size_t j = 0; j < n; j++) {
+        double *rc = r + j * ld, *ec = e + j * ld;
+        size_t i = j;
+        if (x) {
+            for (; i + 4 <= n; i += 4) {
+                gp__v4 acc = {0.0, 0.0, 0.0, 0.0};
+                for (size_t c = 0; c < q; c++) {
+                    gp__v4 dv = gp__load(x + c * ldx + i) - x[j + c * ldx];
+                    acc += dv * dv;
+                }
+                gp__store(rc + i, acc);
+                gp__store(ec + i, gp__exp4(acc * cg) * amp);
+            }
+            for (; i < n; i++) {
+                double acc = 0.0;
+                for (size_t c = 0; c < q; c++) {
+                    double dv = x[i + c * ldx] - x[j + c * ldx];
+                    acc += dv * dv;
+                }
+                rc[i] = acc;
+                ec[i] = gp__exp1(acc * cg) * amp;
+            }
+        } else {
+            for (; i + 4 <= n; i += 4)
+                gp__store(ec + i, gp__exp4(gp__load(rc + i) * cg) * amp);
+            for (; i < n; i++)
+                ec[i] = gp__exp1(rc[i] * cg) * amp;
+        }
+    }
+}
+
+static void gp__build_generic(const double *x, size_t ldx, size_t n, size_t q, double cg,
+                              double amp, double *r, double *e, size_t ld)
+{
+    gp__build_impl(x, ldx, n, q, cg, amp, r, e, ld);
+}
+
+#if GP__HAVE_AVX2
+GP__AVX2 static void gp__build_avx2(const double *x, size_t ldx, size_t n, size_t q, double cg,
+                                    double amp, double *r, double *e, size_t ld)
+{
+    gp__build_impl(x, ldx, n, q, cg, amp, r, e, ld);
+}
+#endif
+
+static void gp__build(const double *x, size_t ldx, size_t n, size_t q, double cg, double amp,
+                      double *r, double *e, size_t ld)
+{
+#if GP__HAVE_AVX2
+    if (gp__avx2()) {
+        gp__build_avx2(x, ldx, n, q, cg, amp, r, e, ld);
+        return;
+    }
+#endif
+    gp__build_generic(x, ldx, n, q, cg, amp, r, e, ld);
+}
 
 void gp_sqdist_lower(const double *x, size_t ldx, size_t n, size_t q, double *r, size_t ldr)
 {
     for (size_t j = 0; j < n; j++) {
         double *rc = r + j * ldr;
-        for (size_t i = j; i < n; i++)
-            rc[i] = 0.0;
-        for (size_t k = 0; k < q; k++) {
-            const double *xc = x + k * ldx;
-            double xj = xc[j];
-            for (size_t i = j; i < n; i++) {
-                double d = xc[i] - xj;
-                rc[i] += d * d;
+        for (size_t i = j; i < n; i++) {
+            double acc = 0.0;
+            for (size_t c = 0; c < q; c++) {
+                double dv = x[i + c * ldx] - x[j + c * ldx];
+                acc += dv * dv;
             }
+            rc[i] = acc;
         }
     }
 }
@@ -25,13 +198,19 @@ void gp_sqdist_lower(const double *x, size_t ldx, size_t n, size_t q, double *r,
 void gp_rbf_lower(const double *r, size_t ldr, size_t n, double gamma, double amp, double *e,
                   size_t lde)
 {
-    double c = -0.5 * gamma;
-    for (size_t j = 0; j < n; j++) {
-        const double *rc = r + j * ldr;
-        double *ec = e + j * lde;
-        for (size_t i = j; i < n; i++)
-            ec[i] = amp * exp(c * rc[i]);
+    if (ldr == lde) {
+        gp__build(NULL, 0, n, 0, -0.5 * gamma, amp, (double *)r, e, lde); /* r only read */
+        return;
     }
+    for (size_t j = 0; j < n; j++)
+        for (size_t i = j; i < n; i++)
+            e[i + j * lde] = gp__exp1(r[i + j * ldr] * (-0.5 * gamma)) * amp;
+}
+
+void gp_rbf_build(const double *x, size_t ldx, size_t n, size_t q, double gamma, double amp,
+                  double *r, double *e, size_t ld)
+{
+    gp__build(x, ldx, n, q, -0.5 * gamma, amp, r, e, ld);
 }
 
 void gp_fy_matrix(const double *e, size_t lde, size_t n, const gp_fy_hyp *h, double *k, size_t ldk)
@@ -67,53 +246,81 @@ void gp_fx_matrix(const double *e, size_t lde, const double *x, size_t ldx, size
     }
 }
 
-st_status gp_rbf_grad(double *gb, size_t ldg, const double *e, size_t lde, const double *r,
-                      size_t ldr, const double *x, size_t ldx, size_t n, size_t q, double gamma,
-                      int want_lin, double *rowsum, double *gx, size_t ldgx, gp_grad_sums *sums)
+GP__INLINE void gp__grad_impl(const double *kinv, double *t, const double *e, const double *r,
+                              size_t ld, size_t n, double c1, double c2, double *rowsum,
+                              double out[4])
 {
-    double sum_b_off = 0.0, sum_b_diag = 0.0, sum_ger = 0.0, trace = 0.0;
-    double sum_gxx_off = 0.0, sum_gxx_diag = 0.0;
+    gp__v4 vb = {0, 0, 0, 0}, vger = {0, 0, 0, 0};
+    double sb = 0.0, sger = 0.0, sdiag = 0.0, trace = 0.0;
+    for (size_t j = 0; j < n; j++) {
+        const double *kc = kinv + j * ld, *ec = e + j * ld, *rc = r + j * ld;
+        double *tc = t + j * ld;
+        double gjj = c1 * kc[j] - c2 * tc[j];
+        trace += gjj;
+        sdiag += gjj * ec[j];
+        tc[j] = 0.0;
+        gp__v4 vrow = {0, 0, 0, 0};
+        double row = 0.0;
+        size_t i = j + 1;
+        for (; i + 4 <= n; i += 4) {
+            gp__v4 b = (gp__load(kc + i) * c1 - gp__load(tc + i) * c2) * gp__load(ec + i);
+            gp__store(tc + i, b);
+            vb += b;
+            vger += b * gp__load(rc + i);
+            gp__store(rowsum + i, gp__load(rowsum + i) + b);
+            vrow += b;
+        }
+        for (; i < n; i++) {
+            double b = (kc[i] * c1 - tc[i] * c2) * ec[i];
+            tc[i] = b;
+            sb += b;
+            sger += b * rc[i];
+            rowsum[i] += b;
+            row += b;
+        }
+        rowsum[j] += gp__hsum(vrow) + row;
+    }
+    out[0] = 2.0 * (gp__hsum(vb) + sb) + sdiag; /* sum_b over both triangles */
+    out[1] = 2.0 * (gp__hsum(vger) + sger);
+    out[2] = trace;
+}
+
+static void gp__grad_generic(const double *kinv, double *t, const double *e, const double *r,
+                             size_t ld, size_t n, double c1, double c2, double *rowsum,
+                             double out[4])
+{
+    gp__grad_impl(kinv, t, e, r, ld, n, c1, c2, rowsum, out);
+}
+
+#if GP__HAVE_AVX2
+GP__AVX2 static void gp__grad_avx2(const double *kinv, double *t, const double *e, const double *r,
+                                   size_t ld, size_t n, double c1, double c2, double *rowsum,
+                                   double out[4])
+{
+    gp__grad_impl(kinv, t, e, r, ld, n, c1, c2, rowsum, out);
+}
+#endif
+
+st_status gp_rbf_grad(const double *kinv, double *t, const double *e, const double *r, size_t ld,
+                      size_t n, double c1, double c2, const double *x, size_t ldx, size_t q,
+                      double gamma, double *rowsum, double *gx, size_t ldgx, gp_grad_sums *sums)
+{
     for (size_t i = 0; i < n; i++)
         rowsum[i] = 0.0;
-    for (size_t j = 0; j < n; j++) {
-        double *gc = gb + j * ldg;
-        const double *ec = e + j * lde;
-        const double *rc = r + j * ldr;
-        double gjj = gc[j];
-        trace += gjj;
-        sum_b_diag += gjj * ec[j];
-        if (want_lin) {
-            double xx = 0.0;
-            for (size_t c = 0; c < q; c++)
-                xx += x[j + c * ldx] * x[j + c * ldx];
-            sum_gxx_diag += gjj * xx;
-            for (size_t i = j + 1; i < n; i++) {
-                double xij = 0.0;
-                for (size_t c = 0; c < q; c++)
-                    xij += x[i + c * ldx] * x[j + c * ldx];
-                sum_gxx_off += gc[i] * xij;
-            }
-        }
-        gc[j] = 0.0;
-        double row_j = 0.0;
-        for (size_t i = j + 1; i < n; i++) {
-            double b = gc[i] * ec[i];
-            gc[i] = b;
-            sum_b_off += b;
-            sum_ger += b * rc[i];
-            rowsum[i] += b;
-            row_j += b;
-        }
-        rowsum[j] += row_j;
-    }
-    sums->sum_b = 2.0 * sum_b_off + sum_b_diag;
-    sums->sum_ger = 2.0 * sum_ger;
-    sums->trace_g = trace;
-    sums->sum_gxx = want_lin ? 2.0 * sum_gxx_off + sum_gxx_diag : 0.0;
+    double out[4];
+#if GP__HAVE_AVX2
+    if (gp__avx2())
+        gp__grad_avx2(kinv, t, e, r, ld, n, c1, c2, rowsum, out);
+    else
+#endif
+        gp__grad_generic(kinv, t, e, r, ld, n, c1, c2, rowsum, out);
+    sums->sum_b = out[0];
+    sums->sum_ger = out[1];
+    sums->trace_g = out[2];
 
     /* gx += 2 gamma (B x - diag(B 1) x) */
     double s = 2.0 * gamma;
-    st_status st = mat_symm(n, q, s, gb, ldg, x, ldx, 1.0, gx, ldgx);
+    st_status st = mat_symm(n, q, s, t, ld, x, ldx, 1.0, gx, ldgx);
     if (st != ST_OK)
         return st;
     for (size_t c = 0; c < q; c++) {
@@ -137,7 +344,7 @@ void gp_kvec(const double *xs, const double *x, size_t ldx, size_t n, size_t q, 
             r += diff * diff;
             lin += xs[d] * xi;
         }
-        k[i] = amp * exp(c * r) + a_lin * lin;
+        k[i] = gp__exp1(c * r) * amp + a_lin * lin;
     }
 }
 
@@ -151,7 +358,7 @@ void gp_kvec_grad(const double *xs, const double *x, size_t ldx, size_t n, size_
             double diff = xs[d] - x[i + d * ldx];
             r += diff * diff;
         }
-        double rbf = amp * exp(c * r);
+        double rbf = gp__exp1(c * r) * amp;
         for (size_t d = 0; d < q; d++) {
             double xi = x[i + d * ldx];
             dk[i + d * n] = -gamma * (xs[d] - xi) * rbf + a_lin * xi;

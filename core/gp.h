@@ -29,12 +29,22 @@ typedef struct gp_fx_hyp {
     double beta;  /* noise precision */
 } gp_fx_hyp;
 
+/* exp(v) as used by every kernel here: range reduction and a degree-12 polynomial, within
+ * about 1 ulp of libm for v in [-708, 0] and 0 below; the vector and scalar paths give the
+ * same bits, so results do not depend on the CPU's vector width. */
+double gp_exp(double v);
+
 /* r(i, j) = |x_i - x_j|^2 for i >= j. */
 void gp_sqdist_lower(const double *x, size_t ldx, size_t n, size_t q, double *r, size_t ldr);
 
 /* e(i, j) = amp * exp(-gamma/2 r(i, j)) for i >= j (e may alias r). */
 void gp_rbf_lower(const double *r, size_t ldr, size_t n, double gamma, double amp, double *e,
                   size_t lde);
+
+/* Both at once, in one pass over the lower triangle: r (squared distances of the n points x)
+ * and e = amp * exp(-gamma/2 r). r and e have leading dimension ld. */
+void gp_rbf_build(const double *x, size_t ldx, size_t n, size_t q, double gamma, double amp,
+                  double *r, double *e, size_t ld);
 
 /* Kernel matrices, lower triangle, from the RBF part e (amplitude included) built above:
  *   K_Y = e + I / beta
@@ -43,24 +53,24 @@ void gp_fy_matrix(const double *e, size_t lde, size_t n, const gp_fy_hyp *h, dou
 void gp_fx_matrix(const double *e, size_t lde, const double *x, size_t ldx, size_t n, size_t q,
                   const gp_fx_hyp *h, double *k, size_t ldk);
 
-/* Sums over all i, j (both triangles) that the hyperparameter gradients need, for a symmetric
- * G = dL/dK given by its lower triangle:
+/* Sums over all i, j (both triangles) that the hyperparameter gradients need, for
+ * G = dL/dK:
  *   sum_b   = sum G o e              (d/d ln amplitude of the RBF part)
  *   sum_ger = sum G o e o R          (d/d gamma = -sum_ger / 2)
- *   trace_g = tr G                   (d/d beta = -trace_g / beta^2)
- *   sum_gxx = sum G o (x x^T)        (d/d a_lin; computed only when want_lin)  */
+ *   trace_g = tr G                   (d/d beta = -trace_g / beta^2)                        */
 typedef struct gp_grad_sums {
-    double sum_b, sum_ger, trace_g, sum_gxx;
+    double sum_b, sum_ger, trace_g;
 } gp_grad_sums;
 
-/* The RBF part of dL/dx for points x (n x q), plus the sums above.
- * On entry gb holds the lower triangle of G; on return it holds B = G o e (lower triangle,
- * zero diagonal), the matrix that gives the latent gradient
- *   dL/dx |_rbf = 2 gamma (B x - diag(B 1) x),
- * which is added into gx (n x q, leading dimension ldgx). rowsum is n doubles of scratch. */
-st_status gp_rbf_grad(double *gb, size_t ldg, const double *e, size_t lde, const double *r,
-                      size_t ldr, const double *x, size_t ldx, size_t n, size_t q, double gamma,
-                      int want_lin, double *rowsum, double *gx, size_t ldgx, gp_grad_sums *sums);
+/* The RBF part of dL/dx for the n points x (n x q) and the sums above, for
+ *   G = c1 * kinv - c2 * t        (lower triangles; the usual G = 1/2 (D K^-1 - A A^T))
+ * formed on the fly. On return t holds B = G o e (lower triangle, zero diagonal), and
+ *   dL/dx |_rbf = 2 gamma (B x - diag(B 1) x)
+ * has been added into gx (n x q, leading dimension ldgx). kinv, t, e and r share the leading
+ * dimension ld. rowsum is n doubles of scratch. */
+st_status gp_rbf_grad(const double *kinv, double *t, const double *e, const double *r, size_t ld,
+                      size_t n, double c1, double c2, const double *x, size_t ldx, size_t q,
+                      double gamma, double *rowsum, double *gx, size_t ldgx, gp_grad_sums *sums);
 
 /* Kernel vector of one query point xs (q entries) against n points x:
  *   k_i = amp exp(-gamma/2 |xs - x_i|^2) + a_lin xs.x_i    (a_lin = 0 for k_Y).   */

@@ -38,8 +38,10 @@ typedef struct gpdm__half {
     double *rowsum;
     double *quad; /* ntgt: target_k^T K^-1 target_k */
     int state, have_quad;
+    int z_half; /* z holds L^-1 targets (FACTORED state, after the value) */
     double logdet, jitter;
     gp_grad_sums sums;
+    double sum_gxx; /* dynamics half: sum G o (X_in X_in^T) */
     gpdm_time_stats ts;
     st_status status;
 } gpdm__half;
@@ -393,11 +395,10 @@ static st_status gpdm__factor(gpdm_obj *o, gpdm__half *h, int dyn)
     } else {
         memcpy(h->xin, o->x, n * q * sizeof *h->xin);
     }
-    gp_sqdist_lower(h->xin, n, n, q, h->r, n);
     if (dyn)
-        gp_rbf_lower(h->r, n, n, o->hyp.fx.gamma, o->hyp.fx.a_rbf, h->e, n);
+        gp_rbf_build(h->xin, n, n, q, o->hyp.fx.gamma, o->hyp.fx.a_rbf, h->r, h->e, n);
     else
-        gp_rbf_lower(h->r, n, n, o->hyp.fy.gamma, 1.0, h->e, n);
+        gp_rbf_build(h->xin, n, n, q, o->hyp.fy.gamma, 1.0, h->r, h->e, n);
     double t1 = gpdm__now(o);
     h->ts.kernel += t1 - t0;
     gpdm__fill_ctx fc = {h, o, dyn};
@@ -411,6 +412,7 @@ static st_status gpdm__factor(gpdm_obj *o, gpdm__half *h, int dyn)
         return ST_ENUMERIC;
     h->state = SIDE_FACTORED;
     h->have_quad = 0;
+    h->z_half = 0;
     return ST_OK;
 }
 
@@ -444,6 +446,7 @@ static st_status gpdm__quad(gpdm_obj *o, gpdm__half *h)
         h->ts.blas += gpdm__now(o) - t0;
         if (st != ST_OK)
             return st;
+        h->z_half = 1;
         for (size_t k = 0; k < h->ntgt; k++) {
             double s = 0.0;
             for (size_t i = 0; i < n; i++)
@@ -455,42 +458,32 @@ static st_status gpdm__quad(gpdm_obj *o, gpdm__half *h)
     return ST_OK;
 }
 
-/* K^-1 in h->k and z = K^-1 targets. */
+/* z = K^-1 targets from the factor (finishing the half solve of the value when there is
+ * one), then K^-1 in h->k. */
 static st_status gpdm__invert(gpdm_obj *o, gpdm__half *h)
 {
     size_t n = h->n, ld;
     double t0 = gpdm__now(o);
-    st_status st = mat_chol_inverse(h->k, n, n, 0);
-    double t1 = gpdm__now(o);
-    h->ts.inverse += t1 - t0;
-    h->ts.evals_g++;
-    if (st != ST_OK)
-        return st;
-    h->state = SIDE_INVERTED;
-    const double *tg = gpdm__targets(o, h, &ld);
-    st = mat_symm(n, h->ntgt, 1.0, h->k, n, tg, ld, 0.0, h->z, n);
-    h->ts.blas += gpdm__now(o) - t1;
-    return st;
-}
-
-/* G = c1 K^-1 - c2 A A^T into h->t (lower), where A is n x ncol. */
-static st_status gpdm__form_g(gpdm_obj *o, gpdm__half *h, const double *a, size_t ncol, double c1,
-                              double c2)
-{
-    size_t n = h->n;
-    double t0 = gpdm__now(o);
-    st_status st = mat_syrk(n, ncol, 1.0, a, n, 0.0, h->t, n);
+    st_status st;
+    if (h->z_half) {
+        st = mat_trsm_lower_trans(h->k, n, n, h->z, h->ntgt, n);
+    } else {
+        const double *tg = gpdm__targets(o, h, &ld);
+        for (size_t k = 0; k < h->ntgt; k++)
+            memcpy(h->z + k * n, tg + k * ld, n * sizeof *h->z);
+        st = mat_chol_solve(h->k, n, n, h->z, h->ntgt, n);
+    }
+    h->z_half = 0;
     double t1 = gpdm__now(o);
     h->ts.blas += t1 - t0;
     if (st != ST_OK)
         return st;
-    for (size_t j = 0; j < n; j++) {
-        double *tc = h->t + j * n;
-        const double *kc = h->k + j * n;
-        for (size_t i = j; i < n; i++)
-            tc[i] = c1 * kc[i] - c2 * tc[i];
-    }
-    h->ts.other += gpdm__now(o) - t1;
+    st = mat_chol_inverse(h->k, n, n, 0);
+    h->ts.inverse += gpdm__now(o) - t1;
+    h->ts.evals_g++;
+    if (st != ST_OK)
+        return st;
+    h->state = SIDE_INVERTED;
     return ST_OK;
 }
 
@@ -509,6 +502,8 @@ static st_status gpdm__half_run(gpdm_obj *o, gpdm__half *h, int dyn)
         return ST_OK;
 
     size_t n = h->n, q = o->q;
+    double t0 = gpdm__now(o), c1, c2;
+    const double *a = h->z; /* A = K^-1 targets (times W for the pose half) */
     if (!dyn) {
         /* G_Y = 1/2 (d K^-1 - A A^T), A = K^-1 Y W */
         for (size_t k = 0; k < o->d; k++) {
@@ -516,27 +511,48 @@ static st_status gpdm__half_run(gpdm_obj *o, gpdm__half *h, int dyn)
             for (size_t i = 0; i < n; i++)
                 h->zw[i + k * n] = h->z[i + k * n] * wk;
         }
-        if ((st = gpdm__form_g(o, h, h->zw, o->d, 0.5 * (double)o->d, 0.5)) != ST_OK)
-            return st;
+        a = h->zw;
+        c1 = 0.5 * (double)o->d;
+        c2 = 0.5;
     } else {
         /* G_X = lambda/2 (q K^-1 - A A^T), A = K^-1 X_out */
-        double lam = o->lambda;
-        if ((st = gpdm__form_g(o, h, h->z, q, 0.5 * lam * (double)q, 0.5 * lam)) != ST_OK)
-            return st;
+        c1 = 0.5 * o->lambda * (double)q;
+        c2 = 0.5 * o->lambda;
     }
-    double t0 = gpdm__now(o);
-    memset(h->gin, 0, n * q * sizeof *h->gin);
+    if ((st = mat_syrk(n, h->ntgt, 1.0, a, n, 0.0, h->t, n)) != ST_OK)
+        return st;
+    double t1 = gpdm__now(o);
+    h->ts.blas += t1 - t0;
+    h->sum_gxx = 0.0;
     if (dyn) {
-        /* linear kernel: dL/dX_in += 2 a_lin G X_in (before G is turned into G o e) */
-        st = mat_symm(n, q, 2.0 * o->hyp.fx.a_lin, h->t, n, h->xin, n, 0.0, h->gin, n);
+        /* Linear kernel: dL/dX_in = 2 a_lin G X_in with G X_in = c1 K^-1 X_in - c2 A (A^T X_in),
+         * and sum G o (X_in X_in^T) = sum X_in o (G X_in). */
+        double atx[64];
+        if (q * q > 64)
+            return ST_ERANGE;
+        st = mat_symm(n, q, c1, h->k, n, h->xin, n, 0.0, h->gin, n);
+        if (st == ST_OK)
+            st = mat_gemm(1, 0, q, q, n, 1.0, a, n, h->xin, n, 0.0, atx, q);
+        if (st == ST_OK)
+            st = mat_gemm(0, 0, n, q, q, -c2, a, n, atx, q, 1.0, h->gin, n);
         if (st != ST_OK)
             return st;
+        double sg = 0.0, al2 = 2.0 * o->hyp.fx.a_lin;
+        for (size_t i = 0; i < n * q; i++) {
+            sg += h->xin[i] * h->gin[i];
+            h->gin[i] *= al2;
+        }
+        h->sum_gxx = sg;
+    } else {
+        memset(h->gin, 0, n * q * sizeof *h->gin);
     }
     double gamma = dyn ? o->hyp.fx.gamma : o->hyp.fy.gamma;
-    st = gp_rbf_grad(h->t, n, h->e, n, h->r, n, h->xin, n, n, q, gamma, dyn, h->rowsum, h->gin, n,
-                     &h->sums);
+    st = gp_rbf_grad(h->k, h->t, h->e, h->r, n, n, c1, c2, h->xin, n, q, gamma, h->rowsum, h->gin,
+                     n, &h->sums);
     if (st != ST_OK)
         return st;
+    h->ts.other += gpdm__now(o) - t1;
+    t0 = gpdm__now(o);
 
     /* Scatter into the n x q latent gradient of this half. */
     double *gx = dyn ? o->gx_x : o->gx_y;
@@ -549,9 +565,9 @@ static st_status gpdm__half_run(gpdm_obj *o, gpdm__half *h, int dyn)
         for (size_t c = 0; c < q; c++) {
             double *gc = gx + c * nn;
             const double *ic = h->gin + c * n, *ac = h->z + c * n;
-            for (size_t a = 0; a < n; a++) {
-                gc[o->tin[a]] += ic[a];
-                gc[o->tin[a] + 1] += lam * ac[a];
+            for (size_t i = 0; i < n; i++) {
+                gc[o->tin[i]] += ic[i];
+                gc[o->tin[i] + 1] += lam * ac[i];
             }
             const double *xc = o->x + c * nn;
             for (size_t s = 0; s < o->nseg; s++)
@@ -663,7 +679,7 @@ st_status gpdm_obj_eval(gpdm_obj *o, const double *p, double *f, double *g, gpdm
         gh[1] = -sy->trace_g / h->fy.beta + 1.0;
         gh[2] = sx->sum_b + 1.0;
         gh[3] = -0.5 * h->fx.gamma * sx->sum_ger + 1.0;
-        gh[4] = h->fx.a_lin * sx->sum_gxx + 1.0;
+        gh[4] = h->fx.a_lin * o->hx.sum_gxx + 1.0;
         gh[5] = -sx->trace_g / h->fx.beta + 1.0;
         for (int k = 0; k < GPDM_NHYP; k++) {
             if (o->clamped[k])

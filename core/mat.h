@@ -27,7 +27,8 @@ st_status mat_chol_jitter(double *a, size_t n, size_t lda, mat_fill_fn fill, voi
                           double *jitter_out);
 
 /* Given the lower Cholesky factor L in a, overwrites its lower triangle with that of
- * K^-1 = L^-T L^-1 (dpotri); when full is nonzero, also mirrors it into the upper triangle. */
+ * K^-1 = L^-T L^-1 (what dpotri computes, with a faster triangular inverse); when full is
+ * nonzero, also mirrors it into the upper triangle. */
 st_status mat_chol_inverse(double *a, size_t n, size_t lda, int full);
 
 /* ln|K| = 2 sum ln L_ii from the lower factor. */

@@ -69,28 +69,42 @@ static double phi(const double *x, const gp_fx_hyp *h, const double *g)
 
 static void test_kernel_gradient(void)
 {
-    double x[N * Q], g[N * N], gb[N * N], r[N * N], e[N * N], gx[N * Q], rowsum[N];
+    double x[N * Q], g[N * N], pk[N * N], tt[N * N], r[N * N], e[N * N], gx[N * Q], rowsum[N];
     points(x, 1.0);
+    /* G = c1 pk - c2 tt, with pk and tt standing in for K^-1 and A A^T */
+    const double c1 = 2.0, c2 = 0.5;
     for (int j = 0; j < N; j++)
-        for (int i = j; i < N; i++)
-            g[i + j * N] = cos(0.37 * i + 1.1 * j);
+        for (int i = j; i < N; i++) {
+            pk[i + j * N] = cos(0.37 * i + 1.1 * j);
+            tt[i + j * N] = sin(0.21 * i - 0.6 * j);
+            g[i + j * N] = c1 * pk[i + j * N] - c2 * tt[i + j * N];
+        }
     gp_fx_hyp h = {0.4, 0.6, 0.8, 50.0};
-    gp_sqdist_lower(x, N, N, Q, r, N);
-    gp_rbf_lower(r, N, N, h.gamma, h.a_rbf, e, N);
-    memcpy(gb, g, sizeof gb);
+    gp_rbf_build(x, N, N, Q, h.gamma, h.a_rbf, r, e, N);
+    /* the same as the two-step build */
+    double r2[N * N], e2[N * N];
+    gp_sqdist_lower(x, N, N, Q, r2, N);
+    gp_rbf_lower(r2, N, N, h.gamma, h.a_rbf, e2, N);
+    for (int j = 0; j < N; j++)
+        for (int i = j; i < N; i++) {
+            CHECK(r[i + j * N] == r2[i + j * N]);
+            CHECK(e[i + j * N] == e2[i + j * N]);
+        }
     /* The linear part's latent gradient is 2 a_lin G x (added by the caller, as gpdm does). */
     double gsym[N * N];
     memcpy(gsym, g, sizeof gsym);
     mat_symmetrize_lower(gsym, N, N);
+    double sum_gxx = 0.0;
     for (int i = 0; i < N; i++)
         for (int c = 0; c < Q; c++) {
             double s = 0.0;
             for (int j = 0; j < N; j++)
                 s += gsym[i + j * N] * x[j + c * N];
             gx[i + c * N] = 2.0 * h.a_lin * s;
+            sum_gxx += x[i + c * N] * s;
         }
     gp_grad_sums sums;
-    CHECK_EQ_INT(gp_rbf_grad(gb, N, e, N, r, N, x, N, N, Q, h.gamma, 1, rowsum, gx, N, &sums),
+    CHECK_EQ_INT(gp_rbf_grad(pk, tt, e, r, N, N, c1, c2, x, N, Q, h.gamma, rowsum, gx, N, &sums),
                  ST_OK);
     const double eps = 1e-6;
     for (int i = 0; i < N * Q; i++) {
@@ -103,7 +117,7 @@ static void test_kernel_gradient(void)
         CHECK_NEAR(gx[i], fd, 1e-7 * fmax(1.0, fabs(fd)));
     }
     /* hyperparameters: d/d a_rbf = sum_b / a_rbf; d/d gamma = -sum_ger/2; d/d beta =
-     * -trace/beta^2; d/d a_lin = sum_gxx */
+     * -trace/beta^2; d/d a_lin = sum G o x x^T */
     gp_fx_hyp hp = h, hm = h;
     hp.a_rbf += eps;
     hm.a_rbf -= eps;
@@ -120,7 +134,30 @@ static void test_kernel_gradient(void)
     hp = hm = h;
     hp.a_lin += eps;
     hm.a_lin -= eps;
-    CHECK_NEAR(sums.sum_gxx, (phi(x, &hp, g) - phi(x, &hm, g)) / (2 * eps), 1e-7);
+    CHECK_NEAR(sum_gxx, (phi(x, &hp, g) - phi(x, &hm, g)) / (2 * eps), 1e-7);
+}
+
+static void test_exp(void)
+{
+    /* Within 2 ulp-ish of libm over the range the kernels use; 0 far below. */
+    double worst = 0.0;
+    for (double v = -708.0; v <= 0.0; v += 0.0137) {
+        double a = gp_exp(v), b = exp(v);
+        worst = fmax(worst, fabs(a - b) / b);
+    }
+    CHECK(worst < 5e-16);
+    CHECK(gp_exp(0.0) == 1.0);
+    CHECK(gp_exp(-800.0) == 0.0);
+    CHECK(gp_exp(-INFINITY) == 0.0);
+    /* The vector path (long rows) and the scalar tail give the same bits. */
+    enum { M = 13 };
+    double x[M], r[M * M], e[M * M];
+    for (int i = 0; i < M; i++)
+        x[i] = 0.37 * i - 2.0;
+    gp_rbf_build(x, M, M, 1, 0.9, 1.0, r, e, M);
+    for (int j = 0; j < M; j++)
+        for (int i = j; i < M; i++)
+            CHECK(e[i + j * M] == gp_exp(-0.45 * r[i + j * M]));
 }
 
 typedef struct copy_fill {
@@ -200,6 +237,7 @@ int main(void)
     mat_blas_set_threads(1);
     RUN(test_kernel_matrices);
     RUN(test_kernel_gradient);
+    RUN(test_exp);
     RUN(test_prediction);
     return test_summary();
 }
