@@ -1,0 +1,223 @@
+/* train_data.c - BVH files -> concatenated pose features for the GPDM (see train_data.h). */
+#define _POSIX_C_SOURCE 200809L /* glob, strdup */
+#include "train_data.h"
+
+#include <glob.h>
+#include <stdio.h>
+#include <stdlib.h>
+#include <string.h>
+
+#include "fileio.h"
+#include "gpdm_io.h"
+
+/* The feature pipeline comes from the foundation work (core/feat.h, core/retarget.h); until
+ * it is in this tree, training says so instead of failing to build. */
+#if defined(__has_include)
+#if __has_include("feat.h") && __has_include("retarget.h")
+#define TRAIN_DATA_HAVE_FEAT 1
+#endif
+#endif
+
+#ifdef TRAIN_DATA_HAVE_FEAT
+#include "bvh.h"
+#include "clip.h"
+#include "feat.h"
+#include "retarget.h"
+#include "skel.h"
+#endif
+
+int train_data_available(void)
+{
+#ifdef TRAIN_DATA_HAVE_FEAT
+    return 1;
+#else
+    return 0;
+#endif
+}
+
+void train_data_free(train_set *ts)
+{
+    if (!ts)
+        return;
+    free(ts->y);
+    free(ts->dof);
+    free(ts->starts);
+    free(ts->ids);
+    free(ts->layout);
+    memset(ts, 0, sizeof *ts);
+}
+
+void train_data_free_paths(char **paths, size_t n)
+{
+    for (size_t i = 0; i < n; i++)
+        free(paths[i]);
+    free(paths);
+}
+
+int train_data_default_paths(const char *dir, char ***paths, size_t *n, char *why, size_t why_size)
+{
+    *paths = NULL;
+    *n = 0;
+    char pattern[4096];
+    snprintf(pattern, sizeof pattern, "%s/*.bvh", dir);
+    glob_t g;
+    int rc = glob(pattern, 0, NULL, &g);
+    if (rc != 0 || g.gl_pathc == 0) {
+        if (rc == 0)
+            globfree(&g);
+        snprintf(why, why_size, "%s: no .bvh files", dir);
+        return -1;
+    }
+    char **p = calloc(g.gl_pathc, sizeof *p);
+    for (size_t i = 0; p && i < g.gl_pathc; i++) {
+        p[i] = strdup(g.gl_pathv[i]);
+        if (!p[i]) {
+            train_data_free_paths(p, i);
+            p = NULL;
+        }
+    }
+    size_t count = g.gl_pathc;
+    globfree(&g);
+    if (!p) {
+        snprintf(why, why_size, "out of memory");
+        return -1;
+    }
+    *paths = p;
+    *n = count;
+    return 0;
+}
+
+#ifdef TRAIN_DATA_HAVE_FEAT
+char *train_data_layout(double fps)
+{
+    size_t cap = 64 + 32 * FEAT_DIM;
+    char *s = malloc(cap);
+    if (!s)
+        return NULL;
+    int len = snprintf(s, cap, "stride-feat/1 fps=%.6f dims=%d:", fps, FEAT_DIM);
+    for (int d = 0; d < FEAT_DIM && len > 0 && (size_t)len < cap; d++)
+        len += snprintf(s + len, cap - (size_t)len, " %s", feat_name(d));
+    return s;
+}
+
+static const char *train_data_base(const char *path)
+{
+    const char *b = strrchr(path, '/');
+    return b ? b + 1 : path;
+}
+
+/* One file: parse, 31-DOF clip. Fills c; why names the file and line. */
+static int train_data_clip(const char *path, clip *c, uint64_t *hash, char *why, size_t why_size)
+{
+    size_t len = 0;
+    char *text = fileio_read_all(path, &len, why, why_size);
+    if (!text)
+        return -1;
+    *hash = gpdm_io_fnv1a64(text, len, GPDM_FNV_OFFSET);
+    bvh b;
+    st_error err = {0};
+    st_status st = bvh_parse(text, len, &b, &err);
+    free(text);
+    if (st != ST_OK) {
+        if (err.line > 0)
+            snprintf(why, why_size, "%s:%d: %s", path, err.line, err.msg);
+        else
+            snprintf(why, why_size, "%s: %s", path, err.msg);
+        return -1;
+    }
+    st = retarget_from_bvh(&b, RETARGET_UNIT_CM, c, NULL, &err);
+    bvh_release(&b);
+    if (st != ST_OK) {
+        snprintf(why, why_size, "%s: %s", path, err.msg);
+        return -1;
+    }
+    return 0;
+}
+
+int train_data_load(const char *const *paths, size_t npaths, train_set *out, char *why,
+                    size_t why_size)
+{
+    memset(out, 0, sizeof *out);
+    if (npaths == 0) {
+        snprintf(why, why_size, "no training files");
+        return -1;
+    }
+    clip *clips = calloc(npaths, sizeof *clips);
+    out->ids = calloc(npaths, sizeof *out->ids);
+    out->starts = calloc(npaths, sizeof *out->starts);
+    if (!clips || !out->ids || !out->starts) {
+        free(clips);
+        train_data_free(out);
+        snprintf(why, why_size, "out of memory");
+        return -1;
+    }
+    int rc = 0;
+    size_t n = 0;
+    for (size_t i = 0; i < npaths && rc == 0; i++) {
+        uint64_t hash = 0;
+        if (train_data_clip(paths[i], &clips[i], &hash, why, why_size) != 0) {
+            rc = -1;
+            break;
+        }
+        if (clips[i].nframes < 3) {
+            snprintf(why, why_size, "%s: %d frames, a training clip needs at least 3", paths[i],
+                     clips[i].nframes);
+            rc = -1;
+        } else if (i > 0 && clips[i].fps != clips[0].fps) {
+            snprintf(why, why_size, "%s: %g fps, but %s has %g fps (use clips of one rate)",
+                     paths[i], clips[i].fps, paths[0], clips[0].fps);
+            rc = -1;
+        }
+        gpdm_clip_id *id = &out->ids[i];
+        snprintf(id->name, sizeof id->name, "%s", train_data_base(paths[i]));
+        id->frames = (uint32_t)clips[i].nframes;
+        id->hash = hash;
+        out->starts[i] = n;
+        n += (size_t)clips[i].nframes;
+    }
+    if (rc == 0) {
+        out->n = n;
+        out->d = FEAT_DIM;
+        out->nclips = npaths;
+        out->fps = clips[0].fps;
+        out->y = calloc(n * FEAT_DIM, sizeof *out->y);
+        out->dof = calloc(n * SKEL_NDOF, sizeof *out->dof);
+        out->layout = train_data_layout(out->fps);
+        if (!out->y || !out->dof || !out->layout) {
+            snprintf(why, why_size, "out of memory");
+            rc = -1;
+        }
+    }
+    for (size_t i = 0; rc == 0 && i < npaths; i++) {
+        st_error err = {0};
+        if (feat_from_clip(&clips[i], out->y + out->starts[i], (int)n, &err) != ST_OK) {
+            snprintf(why, why_size, "%s: %s", paths[i], err.msg);
+            rc = -1;
+        }
+        memcpy(out->dof + out->starts[i] * SKEL_NDOF, clips[i].frames,
+               (size_t)clips[i].nframes * SKEL_NDOF * sizeof *out->dof);
+    }
+    for (size_t i = 0; i < npaths; i++)
+        clip_release(&clips[i]); /* zeroed clips (not reached) are fine */
+    free(clips);
+    if (rc != 0)
+        train_data_free(out);
+    return rc;
+}
+#else
+char *train_data_layout(double fps)
+{
+    (void)fps;
+    return NULL;
+}
+
+int train_data_load(const char *const *paths, size_t npaths, train_set *out, char *why,
+                    size_t why_size)
+{
+    (void)paths;
+    (void)npaths;
+    memset(out, 0, sizeof *out);
+    snprintf(why, why_size, "this build has no pose features (core/feat.h is not in the tree)");
+    return -1;
+}
+#endif
