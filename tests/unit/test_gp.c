@@ -69,7 +69,8 @@ static double phi(const double *x, const gp_fx_hyp *h, const double *g)
 
 static void test_kernel_gradient(void)
 {
-    double x[N * Q], g[N * N], pk[N * N], tt[N * N], r[N * N], e[N * N], gx[N * Q], rowsum[N];
+    double x[N * Q], g[N * N], pk[N * N], tt[N * N], r[N * N], e[N * N], gx[N * Q];
+    double scratch[N * (Q + 1)], kx[N * Q];
     points(x, 1.0);
     /* G = c1 pk - c2 tt, with pk and tt standing in for K^-1 and A A^T */
     const double c1 = 2.0, c2 = 0.5;
@@ -104,8 +105,17 @@ static void test_kernel_gradient(void)
             sum_gxx += x[i + c * N] * s;
         }
     gp_grad_sums sums;
-    CHECK_EQ_INT(gp_rbf_grad(pk, tt, e, r, N, N, c1, c2, x, N, Q, h.gamma, rowsum, gx, N, &sums),
-                 ST_OK);
+    CHECK_EQ_INT(
+        gp_rbf_grad(pk, tt, e, r, N, N, c1, c2, x, N, Q, h.gamma, kx, scratch, gx, N, &sums),
+        ST_OK);
+    /* kx = pk x with pk symmetric (lower triangle given) */
+    for (int i = 0; i < N; i++)
+        for (int c = 0; c < Q; c++) {
+            double s = 0.0;
+            for (int j = 0; j < N; j++)
+                s += pk[(i > j ? i : j) + (i > j ? j : i) * N] * x[j + c * N];
+            CHECK_NEAR(kx[i + c * N], s, 1e-12);
+        }
     const double eps = 1e-6;
     for (int i = 0; i < N * Q; i++) {
         double xp[N * Q], xm[N * Q];
