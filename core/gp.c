@@ -225,109 +225,186 @@ void gp_fy_matrix(const double *e, size_t lde, size_t n, const gp_fy_hyp *h, dou
     }
 }
 
-void gp_fx_matrix(const double *e, size_t lde, const double *x, size_t ldx, size_t n, size_t q,
-                  const gp_fx_hyp *h, double *k, size_t ldk)
+GP__INLINE void gp__fx_impl(const double *e, size_t lde, const double *x, size_t ldx, size_t n,
+                            size_t q, double a_lin, double noise, double *k, size_t ldk)
 {
-    double noise = 1.0 / h->beta;
     for (size_t j = 0; j < n; j++) {
         const double *ec = e + j * lde;
         double *kc = k + j * ldk;
-        for (size_t i = j; i < n; i++)
-            kc[i] = 0.0;
-        for (size_t c = 0; c < q; c++) {
-            const double *xc = x + c * ldx;
-            double xj = h->a_lin * xc[j];
-            for (size_t i = j; i < n; i++)
-                kc[i] += xc[i] * xj;
+        double xj[GP_QMAX];
+        for (size_t c = 0; c < q; c++)
+            xj[c] = a_lin * x[j + c * ldx];
+        size_t i = j;
+        for (; i + 4 <= n; i += 4) {
+            gp__v4 acc = {0, 0, 0, 0};
+            for (size_t c = 0; c < q; c++)
+                acc += gp__load(x + c * ldx + i) * xj[c];
+            gp__store(kc + i, acc + gp__load(ec + i));
         }
-        for (size_t i = j; i < n; i++)
-            kc[i] += ec[i];
+        for (; i < n; i++) {
+            double acc = 0.0;
+            for (size_t c = 0; c < q; c++)
+                acc += x[i + c * ldx] * xj[c];
+            kc[i] = acc + ec[i];
+        }
         kc[j] += noise;
     }
 }
 
-GP__INLINE void gp__grad_impl(const double *kinv, double *t, const double *e, const double *r,
-                              size_t ld, size_t n, double c1, double c2, double *rowsum,
-                              double out[4])
+static void gp__fx_generic(const double *e, size_t lde, const double *x, size_t ldx, size_t n,
+                           size_t q, double a_lin, double noise, double *k, size_t ldk)
+{
+    gp__fx_impl(e, lde, x, ldx, n, q, a_lin, noise, k, ldk);
+}
+
+#if GP__HAVE_AVX2
+GP__AVX2 static void gp__fx_avx2(const double *e, size_t lde, const double *x, size_t ldx, size_t n,
+                                 size_t q, double a_lin, double noise, double *k, size_t ldk)
+{
+    gp__fx_impl(e, lde, x, ldx, n, q, a_lin, noise, k, ldk);
+}
+#endif
+
+void gp_fx_matrix(const double *e, size_t lde, const double *x, size_t ldx, size_t n, size_t q,
+                  const gp_fx_hyp *h, double *k, size_t ldk)
+{
+    double noise = 1.0 / h->beta;
+    if (q > GP_QMAX) {
+        for (size_t j = 0; j < n; j++)
+            for (size_t i = j; i < n; i++) {
+                double acc = 0.0;
+                for (size_t c = 0; c < q; c++)
+                    acc += x[i + c * ldx] * (h->a_lin * x[j + c * ldx]);
+                k[i + j * ldk] = acc + e[i + j * lde] + (i == j ? noise : 0.0);
+            }
+        return;
+    }
+#if GP__HAVE_AVX2
+    if (gp__avx2()) {
+        gp__fx_avx2(e, lde, x, ldx, n, q, h->a_lin, noise, k, ldk);
+        return;
+    }
+#endif
+    gp__fx_generic(e, lde, x, ldx, n, q, h->a_lin, noise, k, ldk);
+}
+
+/* One pass over the lower triangle: B = (c1 kinv - c2 t) o e, its sums, row sums, B x and
+ * (when kx) kinv x. bx, rowsum and kx (n x q, leading dimension n) start at zero. */
+GP__INLINE void gp__grad_impl(const double *kinv, const double *t, const double *e, const double *r,
+                              size_t ld, size_t n, double c1, double c2, const double *x,
+                              size_t ldx, size_t q, double *rowsum, double *bx, double *kx,
+                              double out[3])
 {
     gp__v4 vb = {0, 0, 0, 0}, vger = {0, 0, 0, 0};
     double sb = 0.0, sger = 0.0, sdiag = 0.0, trace = 0.0;
     for (size_t j = 0; j < n; j++) {
-        const double *kc = kinv + j * ld, *ec = e + j * ld, *rc = r + j * ld;
-        double *tc = t + j * ld;
+        const double *kc = kinv + j * ld, *ec = e + j * ld, *rc = r + j * ld, *tc = t + j * ld;
+        double xj[GP_QMAX];
+        gp__v4 accb[GP_QMAX], acck[GP_QMAX];
+        double tailb[GP_QMAX], tailk[GP_QMAX];
+        for (size_t c = 0; c < q; c++) {
+            xj[c] = x[j + c * ldx];
+            accb[c] = acck[c] = (gp__v4){0, 0, 0, 0};
+            tailb[c] = tailk[c] = 0.0;
+        }
         double gjj = c1 * kc[j] - c2 * tc[j];
         trace += gjj;
         sdiag += gjj * ec[j];
-        tc[j] = 0.0;
         gp__v4 vrow = {0, 0, 0, 0};
         double row = 0.0;
         size_t i = j + 1;
         for (; i + 4 <= n; i += 4) {
-            gp__v4 b = (gp__load(kc + i) * c1 - gp__load(tc + i) * c2) * gp__load(ec + i);
-            gp__store(tc + i, b);
+            gp__v4 kv = gp__load(kc + i);
+            gp__v4 b = (kv * c1 - gp__load(tc + i) * c2) * gp__load(ec + i);
             vb += b;
             vger += b * gp__load(rc + i);
             gp__store(rowsum + i, gp__load(rowsum + i) + b);
             vrow += b;
+            for (size_t c = 0; c < q; c++) {
+                gp__v4 xi = gp__load(x + c * ldx + i);
+                gp__store(bx + c * n + i, gp__load(bx + c * n + i) + b * xj[c]);
+                accb[c] += b * xi;
+                if (kx) {
+                    gp__store(kx + c * n + i, gp__load(kx + c * n + i) + kv * xj[c]);
+                    acck[c] += kv * xi;
+                }
+            }
         }
         for (; i < n; i++) {
-            double b = (kc[i] * c1 - tc[i] * c2) * ec[i];
-            tc[i] = b;
+            double kv = kc[i];
+            double b = (kv * c1 - tc[i] * c2) * ec[i];
             sb += b;
             sger += b * rc[i];
             rowsum[i] += b;
             row += b;
+            for (size_t c = 0; c < q; c++) {
+                double xi = x[i + c * ldx];
+                bx[i + c * n] += b * xj[c];
+                tailb[c] += b * xi;
+                if (kx) {
+                    kx[i + c * n] += kv * xj[c];
+                    tailk[c] += kv * xi;
+                }
+            }
         }
         rowsum[j] += gp__hsum(vrow) + row;
+        for (size_t c = 0; c < q; c++) {
+            bx[j + c * n] += gp__hsum(accb[c]) + tailb[c];
+            if (kx)
+                kx[j + c * n] += gp__hsum(acck[c]) + tailk[c] + kc[j] * xj[c];
+        }
     }
     out[0] = 2.0 * (gp__hsum(vb) + sb) + sdiag; /* sum_b over both triangles */
     out[1] = 2.0 * (gp__hsum(vger) + sger);
     out[2] = trace;
 }
 
-static void gp__grad_generic(const double *kinv, double *t, const double *e, const double *r,
-                             size_t ld, size_t n, double c1, double c2, double *rowsum,
-                             double out[4])
+static void gp__grad_generic(const double *kinv, const double *t, const double *e, const double *r,
+                             size_t ld, size_t n, double c1, double c2, const double *x, size_t ldx,
+                             size_t q, double *rowsum, double *bx, double *kx, double out[3])
 {
-    gp__grad_impl(kinv, t, e, r, ld, n, c1, c2, rowsum, out);
+    gp__grad_impl(kinv, t, e, r, ld, n, c1, c2, x, ldx, q, rowsum, bx, kx, out);
 }
 
 #if GP__HAVE_AVX2
-GP__AVX2 static void gp__grad_avx2(const double *kinv, double *t, const double *e, const double *r,
-                                   size_t ld, size_t n, double c1, double c2, double *rowsum,
-                                   double out[4])
+GP__AVX2 static void gp__grad_avx2(const double *kinv, const double *t, const double *e,
+                                   const double *r, size_t ld, size_t n, double c1, double c2,
+                                   const double *x, size_t ldx, size_t q, double *rowsum,
+                                   double *bx, double *kx, double out[3])
 {
-    gp__grad_impl(kinv, t, e, r, ld, n, c1, c2, rowsum, out);
+    gp__grad_impl(kinv, t, e, r, ld, n, c1, c2, x, ldx, q, rowsum, bx, kx, out);
 }
 #endif
 
-st_status gp_rbf_grad(const double *kinv, double *t, const double *e, const double *r, size_t ld,
-                      size_t n, double c1, double c2, const double *x, size_t ldx, size_t q,
-                      double gamma, double *rowsum, double *gx, size_t ldgx, gp_grad_sums *sums)
+st_status gp_rbf_grad(const double *kinv, const double *t, const double *e, const double *r,
+                      size_t ld, size_t n, double c1, double c2, const double *x, size_t ldx,
+                      size_t q, double gamma, double *kx, double *scratch, double *gx, size_t ldgx,
+                      gp_grad_sums *sums)
 {
-    for (size_t i = 0; i < n; i++)
-        rowsum[i] = 0.0;
-    double out[4];
+    if (q > GP_QMAX)
+        return ST_ERANGE;
+    double *rowsum = scratch, *bx = scratch + n;
+    memset(scratch, 0, n * (q + 1) * sizeof *scratch);
+    if (kx)
+        memset(kx, 0, n * q * sizeof *kx);
+    double out[3];
 #if GP__HAVE_AVX2
     if (gp__avx2())
-        gp__grad_avx2(kinv, t, e, r, ld, n, c1, c2, rowsum, out);
+        gp__grad_avx2(kinv, t, e, r, ld, n, c1, c2, x, ldx, q, rowsum, bx, kx, out);
     else
 #endif
-        gp__grad_generic(kinv, t, e, r, ld, n, c1, c2, rowsum, out);
+        gp__grad_generic(kinv, t, e, r, ld, n, c1, c2, x, ldx, q, rowsum, bx, kx, out);
     sums->sum_b = out[0];
     sums->sum_ger = out[1];
     sums->trace_g = out[2];
 
     /* gx += 2 gamma (B x - diag(B 1) x) */
     double s = 2.0 * gamma;
-    st_status st = mat_symm(n, q, s, t, ld, x, ldx, 1.0, gx, ldgx);
-    if (st != ST_OK)
-        return st;
     for (size_t c = 0; c < q; c++) {
-        const double *xc = x + c * ldx;
+        const double *xc = x + c * ldx, *bc = bx + c * n;
         double *gc = gx + c * ldgx;
         for (size_t i = 0; i < n; i++)
-            gc[i] -= s * rowsum[i] * xc[i];
+            gc[i] += s * (bc[i] - rowsum[i] * xc[i]);
     }
     return ST_OK;
 }

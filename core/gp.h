@@ -62,15 +62,19 @@ typedef struct gp_grad_sums {
     double sum_b, sum_ger, trace_g;
 } gp_grad_sums;
 
-/* The RBF part of dL/dx for the n points x (n x q) and the sums above, for
+enum { GP_QMAX = 8 }; /* largest latent dimension the fused gradient pass supports */
+
+/* The RBF part of dL/dx for the n points x (n x q, q <= GP_QMAX) and the sums above, for
  *   G = c1 * kinv - c2 * t        (lower triangles; the usual G = 1/2 (D K^-1 - A A^T))
- * formed on the fly. On return t holds B = G o e (lower triangle, zero diagonal), and
+ * formed on the fly in one pass over the lower triangle. With B = G o e,
  *   dL/dx |_rbf = 2 gamma (B x - diag(B 1) x)
- * has been added into gx (n x q, leading dimension ldgx). kinv, t, e and r share the leading
- * dimension ld. rowsum is n doubles of scratch. */
-st_status gp_rbf_grad(const double *kinv, double *t, const double *e, const double *r, size_t ld,
-                      size_t n, double c1, double c2, const double *x, size_t ldx, size_t q,
-                      double gamma, double *rowsum, double *gx, size_t ldgx, gp_grad_sums *sums);
+ * is added into gx (n x q, leading dimension ldgx). kinv, t, e and r share the leading
+ * dimension ld and are only read. When kx is not NULL it gets kinv x (n x q, leading
+ * dimension n), from the same pass. scratch holds n (q + 1) doubles. */
+st_status gp_rbf_grad(const double *kinv, const double *t, const double *e, const double *r,
+                      size_t ld, size_t n, double c1, double c2, const double *x, size_t ldx,
+                      size_t q, double gamma, double *kx, double *scratch, double *gx, size_t ldgx,
+                      gp_grad_sums *sums);
 
 /* Kernel vector of one query point xs (q entries) against n points x:
  *   k_i = amp exp(-gamma/2 |xs - x_i|^2) + a_lin xs.x_i    (a_lin = 0 for k_Y).   */

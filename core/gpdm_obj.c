@@ -24,19 +24,19 @@ static const double GPDM__TWO_PI = 6.283185307179586476925286766559;
 enum { SIDE_NONE = 0, SIDE_FACTORED = 1, SIDE_INVERTED = 2 };
 
 typedef struct gpdm__half {
-    size_t n;    /* points: n (pose half) or m (dynamics half) */
-    size_t ntgt; /* target columns: d or q */
-    double *r;   /* n x n lower: squared distances */
-    double *e;   /* n x n lower: RBF part, amplitude included */
-    double *k;   /* n x n lower: K, then L, then K^-1 */
-    double *t;   /* n x n lower: A A^T, then G, then G o e */
-    double *xin; /* n x q: kernel inputs (dynamics half: gathered X_in) */
-    double *tgt; /* n x ntgt: dynamics half only: gathered X_out */
-    double *z;   /* n x ntgt: L^-1 targets, then K^-1 targets */
-    double *zw;  /* n x ntgt: pose half: K^-1 Y W */
-    double *gin; /* n x q: dL/d(inputs) from this half's kernel */
-    double *rowsum;
-    double *quad; /* ntgt: target_k^T K^-1 target_k */
+    size_t n;        /* points: n (pose half) or m (dynamics half) */
+    size_t ntgt;     /* target columns: d or q */
+    double *r;       /* n x n lower: squared distances */
+    double *e;       /* n x n lower: RBF part, amplitude included */
+    double *k;       /* n x n lower: K, then L, then K^-1 */
+    double *t;       /* n x n lower: A A^T, then G, then G o e */
+    double *xin;     /* n x q: kernel inputs (dynamics half: gathered X_in) */
+    double *tgt;     /* n x ntgt: dynamics half only: gathered X_out */
+    double *z;       /* n x ntgt: L^-1 targets, then K^-1 targets */
+    double *zw;      /* n x ntgt: pose half: K^-1 Y W */
+    double *gin;     /* n x q: dL/d(inputs) from this half's kernel */
+    double *scratch; /* n (q + 1): the gradient pass */
+    double *quad;    /* ntgt: target_k^T K^-1 target_k */
     int state, have_quad;
     int z_half; /* z holds L^-1 targets (FACTORED state, after the value) */
     double logdet, jitter;
@@ -85,7 +85,7 @@ static void gpdm__half_free(gpdm__half *h)
     free(h->z);
     free(h->zw);
     free(h->gin);
-    free(h->rowsum);
+    free(h->scratch);
     free(h->quad);
     memset(h, 0, sizeof *h);
 }
@@ -111,10 +111,10 @@ static int gpdm__half_alloc(gpdm__half *h, size_t n, size_t q, size_t ntgt, int 
     h->z = gpdm__alloc(n, ntgt);
     h->zw = gpdm__alloc(n, ntgt);
     h->gin = gpdm__alloc(n, q);
-    h->rowsum = gpdm__alloc(n, 1);
+    h->scratch = gpdm__alloc(n, q + 1);
     h->quad = gpdm__alloc(ntgt, 1);
     return h->r && h->e && h->k && h->t && h->xin && (h->tgt || !own_tgt) && h->z && h->zw &&
-           h->gin && h->rowsum && h->quad;
+           h->gin && h->scratch && h->quad;
 }
 
 void gpdm_obj_destroy(gpdm_obj *o)
@@ -138,7 +138,7 @@ st_status gpdm_data_check(const gpdm_data *data, size_t q, st_error *err)
     if (!data || !data->y || !data->starts)
         return st_fail(err, ST_EINVAL, 0, "gpdm: missing data");
     size_t n = data->n, d = data->d, nseg = data->nseg;
-    if (q < 1 || d < 1 || n < 3)
+    if (q < 1 || q > GP_QMAX || d < 1 || n < 3)
         return st_fail(err, ST_EINVAL, 0,
                        "gpdm: need at least 3 frames, 1 dimension (n=%zu d=%zu q=%zu)", n, d, q);
     if (data->ldy < n)
@@ -523,34 +523,33 @@ static st_status gpdm__half_run(gpdm_obj *o, gpdm__half *h, int dyn)
         return st;
     double t1 = gpdm__now(o);
     h->ts.blas += t1 - t0;
+    double gamma = dyn ? o->hyp.fx.gamma : o->hyp.fy.gamma;
+    memset(h->gin, 0, n * q * sizeof *h->gin);
+    /* the dynamics half also gets K^-1 X_in from the same pass (in zw) */
+    st = gp_rbf_grad(h->k, h->t, h->e, h->r, n, n, c1, c2, h->xin, n, q, gamma, dyn ? h->zw : NULL,
+                     h->scratch, h->gin, n, &h->sums);
+    if (st != ST_OK)
+        return st;
     h->sum_gxx = 0.0;
     if (dyn) {
-        /* Linear kernel: dL/dX_in = 2 a_lin G X_in with G X_in = c1 K^-1 X_in - c2 A (A^T X_in),
+        /* Linear kernel: dL/dX_in += 2 a_lin G X_in, G X_in = c1 K^-1 X_in - c2 A (A^T X_in),
          * and sum G o (X_in X_in^T) = sum X_in o (G X_in). */
-        double atx[64];
-        if (q * q > 64)
-            return ST_ERANGE;
-        st = mat_symm(n, q, c1, h->k, n, h->xin, n, 0.0, h->gin, n);
+        double atx[GP_QMAX * GP_QMAX];
+        double *gxin = h->zw;
+        for (size_t i = 0; i < n * q; i++)
+            gxin[i] *= c1;
+        st = mat_gemm(1, 0, q, q, n, 1.0, a, n, h->xin, n, 0.0, atx, q);
         if (st == ST_OK)
-            st = mat_gemm(1, 0, q, q, n, 1.0, a, n, h->xin, n, 0.0, atx, q);
-        if (st == ST_OK)
-            st = mat_gemm(0, 0, n, q, q, -c2, a, n, atx, q, 1.0, h->gin, n);
+            st = mat_gemm(0, 0, n, q, q, -c2, a, n, atx, q, 1.0, gxin, n);
         if (st != ST_OK)
             return st;
         double sg = 0.0, al2 = 2.0 * o->hyp.fx.a_lin;
         for (size_t i = 0; i < n * q; i++) {
-            sg += h->xin[i] * h->gin[i];
-            h->gin[i] *= al2;
+            sg += h->xin[i] * gxin[i];
+            h->gin[i] += al2 * gxin[i];
         }
         h->sum_gxx = sg;
-    } else {
-        memset(h->gin, 0, n * q * sizeof *h->gin);
     }
-    double gamma = dyn ? o->hyp.fx.gamma : o->hyp.fy.gamma;
-    st = gp_rbf_grad(h->k, h->t, h->e, h->r, n, n, c1, c2, h->xin, n, q, gamma, h->rowsum, h->gin,
-                     n, &h->sums);
-    if (st != ST_OK)
-        return st;
     h->ts.other += gpdm__now(o) - t1;
     t0 = gpdm__now(o);
 
