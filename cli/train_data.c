@@ -7,33 +7,13 @@
 #include <stdlib.h>
 #include <string.h>
 
-#include "fileio.h"
-#include "gpdm_io.h"
-
-/* The feature pipeline comes from the foundation work (core/feat.h, core/retarget.h); until
- * it is in this tree, training says so instead of failing to build. */
-#if defined(__has_include)
-#if __has_include("feat.h") && __has_include("retarget.h")
-#define TRAIN_DATA_HAVE_FEAT 1
-#endif
-#endif
-
-#ifdef TRAIN_DATA_HAVE_FEAT
 #include "bvh.h"
 #include "clip.h"
 #include "feat.h"
+#include "fileio.h"
+#include "gpdm_io.h"
 #include "retarget.h"
 #include "skel.h"
-#endif
-
-int train_data_available(void)
-{
-#ifdef TRAIN_DATA_HAVE_FEAT
-    return 1;
-#else
-    return 0;
-#endif
-}
 
 void train_data_free(train_set *ts)
 {
@@ -87,7 +67,6 @@ int train_data_default_paths(const char *dir, char ***paths, size_t *n, char *wh
     return 0;
 }
 
-#ifdef TRAIN_DATA_HAVE_FEAT
 char *train_data_layout(double fps)
 {
     size_t cap = 64 + 32 * FEAT_DIM;
@@ -204,20 +183,3 @@ int train_data_load(const char *const *paths, size_t npaths, train_set *out, cha
         train_data_free(out);
     return rc;
 }
-#else
-char *train_data_layout(double fps)
-{
-    (void)fps;
-    return NULL;
-}
-
-int train_data_load(const char *const *paths, size_t npaths, train_set *out, char *why,
-                    size_t why_size)
-{
-    (void)paths;
-    (void)npaths;
-    memset(out, 0, sizeof *out);
-    snprintf(why, why_size, "this build has no pose features (core/feat.h is not in the tree)");
-    return -1;
-}
-#endif

@@ -13,9 +13,6 @@
 
 #include "gpdm.h"
 
-/* 1 when this build has the pose-feature pipeline (core/feat.h, core/retarget.h). */
-int train_data_available(void);
-
 typedef struct train_set {
     size_t n, d, nclips;
     double *y;         /* n x d features, column-major */

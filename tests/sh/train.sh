@@ -24,14 +24,6 @@ expect 2 "bad number is a usage error" train --iters 12x
 expect 2 "bad thread count is a usage error" train --threads 3
 expect 2 "unknown option is a usage error" train --frobnicate
 
-"$bin" train --iters 1 --out "$tmp/probe.gpdm" "$root/data/mocap/16_15_walk.bvh" >"$tmp/out" 2>&1
-if grep -q "no pose features" "$tmp/out"; then
-    echo "skip the training checks: this build has no pose-feature pipeline"
-    echo "$pass passed, $fail failed"
-    [ "$fail" = 0 ]
-    exit
-fi
-
 # A short run on the four clips: one JSON line, plain progress lines (stderr is not a tty).
 (cd "$root" && OPENBLAS_NUM_THREADS=1 "$bin" train --iters 20 --out "$tmp/a.gpdm" --json \
     >"$tmp/json" 2>"$tmp/progress")

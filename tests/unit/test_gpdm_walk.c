@@ -1,31 +1,20 @@
 /* test_gpdm_walk.c - the GPDM on the real four clips (data/mocap), at reduced iterations:
  * monotone objective, reconstruction of the training poses per clip (joint angles and joint
  * positions), walking rollouts by the paper's stance rule, determinism across thread counts
- * and a bit-exact model file round trip.
- *
- * Needs the pose-feature pipeline (core/feat.h, core/retarget.h); without it the test says
- * so and checks nothing. */
+ * and a bit-exact model file round trip. */
 #include <math.h>
 #include <stdlib.h>
 #include <string.h>
 
+#include "feat.h"
 #include "gpdm.h"
 #include "gpdm_io.h"
 #include "gpdm_train.h"
 #include "mat.h"
 #include "pair_exec.h"
+#include "skel.h"
 #include "test.h"
 #include "train_data.h"
-
-#if defined(__has_include)
-#if __has_include("feat.h") && __has_include("retarget.h")
-#define WALK_HAVE_FEAT 1
-#endif
-#endif
-
-#ifdef WALK_HAVE_FEAT
-#include "feat.h"
-#include "skel.h"
 
 enum { WALK_ITERS = 200, WALK_STEPS = 30, WALK_MAX_STEP = 25 };
 
@@ -376,11 +365,9 @@ static void test_deterministic_across_threads(void)
     gpdm_model_free(m1);
     gpdm_model_free(m2);
 }
-#endif
 
 int main(void)
 {
-#ifdef WALK_HAVE_FEAT
     RUN(test_train_real_monotone);
     RUN(test_reconstruction_per_clip);
     RUN(test_rollouts_walk);
@@ -388,8 +375,5 @@ int main(void)
     RUN(test_deterministic_across_threads);
     gpdm_model_free(model);
     train_data_free(&ts);
-#else
-    printf("skip: this tree has no pose-feature pipeline (core/feat.h)\n");
-#endif
     return test_summary();
 }
