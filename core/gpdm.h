@@ -103,9 +103,15 @@ st_status gpdm_ik_value(const gpdm_model *m, const double *x, const double *y, d
 /* Index of the training frame whose pose is nearest to y in the W-weighted metric. */
 size_t gpdm_nearest_frame(const gpdm_model *m, const double *y);
 
-/* The latent point for a pose: starts at the latent point of the nearest training frame and
- * takes up to iters damped Gauss-Newton steps on L_IK (each accepted only if L_IK drops).
- * x gets the point, *value (may be NULL) L_IK there. */
+/* The latent point for a pose: the latent point of the nearest training frame (W-weighted
+ * pose distance), then up to iters damped Gauss-Newton steps on L_IK, each accepted only if
+ * L_IK drops. x gets the point, *value (may be NULL) L_IK there.
+ *
+ * Use iters = 0 to seed dynamics rollouts. Measured on the four-clip model: the dynamics noise
+ * goes to its clamp (1e-6), so g is only reliable on the training inputs, and the L_IK steps
+ * (which ignore the dynamics) move x off them. A stepwise rollout (at most 25 frames per step,
+ * re-seeded from each step's last pose) made 40 stance switches in 40 steps with iters = 0
+ * but 31-32 with iters = 1 and about 5 (then divergence) with iters = 2. */
 st_status gpdm_latent_for_pose(const gpdm_model *m, const double *y, int iters, double *x,
                                double *value, gpdm_ws *ws);
 

@@ -26,6 +26,16 @@ static gpdm_model *make_model(void)
     return m;
 }
 
+static int clips_equal(const gpdm_model *a, const gpdm_model *b)
+{
+    for (size_t i = 0; i < a->nclips; i++) {
+        if (strcmp(a->clips[i].name, b->clips[i].name) != 0 ||
+            a->clips[i].frames != b->clips[i].frames || a->clips[i].hash != b->clips[i].hash)
+            return 0;
+    }
+    return 1;
+}
+
 static int models_equal(const gpdm_model *a, const gpdm_model *b)
 {
     size_t n = a->n, d = a->d, q = a->q, m = a->m;
@@ -43,8 +53,7 @@ static int models_equal(const gpdm_model *a, const gpdm_model *b)
            memcmp(a->lx, b->lx, m * m * sizeof(double)) == 0 &&
            memcmp(&a->hyp, &b->hyp, sizeof a->hyp) == 0 &&
            memcmp(a->starts, b->starts, a->nseg * sizeof(size_t)) == 0 &&
-           memcmp(a->tin, b->tin, m * sizeof(size_t)) == 0 &&
-           memcmp(a->clips, b->clips, a->nclips * sizeof(gpdm_clip_id)) == 0 &&
+           memcmp(a->tin, b->tin, m * sizeof(size_t)) == 0 && clips_equal(a, b) &&
            strcmp(a->layout, b->layout) == 0 && a->objective == b->objective &&
            a->lambda == b->lambda && a->kappa2 == b->kappa2 && a->jitter_y == b->jitter_y &&
            a->jitter_x == b->jitter_x;
