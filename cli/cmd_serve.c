@@ -5,9 +5,11 @@
 #include <stdio.h>
 #include <stdlib.h>
 #include <string.h>
-#include <unistd.h>
 
 #include "commands.h"
+#include "fileio.h"
+#include "gpdm.h"
+#include "gpdm_io.h"
 #include "srv.h"
 
 static void usage(FILE *out, const srv_config *d)
@@ -21,8 +23,9 @@ static void usage(FILE *out, const srv_config *d)
         "options:\n"
         "  --host ADDR          listen address (default %s)\n"
         "  --port N             TCP port, 0 = any free port (default %d)\n"
-        "  --model FILE         trained GPDM model; without it the controller runs\n"
-        "                       ipm-only (pendulum walk, no data)\n"
+        "  --model FILE         trained GPDM model (stride train), loaded once and shared\n"
+        "  --mode M             full (the default with --model), ipm-only (the default\n"
+        "                       without), gpdm-only\n"
         "  --web DIR            directory served at / (default: none)\n"
         "  --fps N              simulation and frame rate, 36..120 (default %g)\n"
         "  --threads N          simulation worker threads (default %d = online CPUs)\n"
@@ -96,7 +99,8 @@ enum {
     O_DRAIN,
     O_PORT_FILE,
     O_VERBOSE,
-    O_HELP
+    O_HELP,
+    O_MODE
 };
 
 int cmd_serve(int argc, char **argv)
@@ -105,6 +109,7 @@ int cmd_serve(int argc, char **argv)
         {"host", required_argument, NULL, O_HOST},
         {"port", required_argument, NULL, O_PORT},
         {"model", required_argument, NULL, O_MODEL},
+        {"mode", required_argument, NULL, O_MODE},
         {"web", required_argument, NULL, O_WEB},
         {"fps", required_argument, NULL, O_FPS},
         {"threads", required_argument, NULL, O_THREADS},
@@ -130,7 +135,7 @@ int cmd_serve(int argc, char **argv)
     srv_config_default(&cfg);
     defaults = cfg;
     cfg.version = STRIDE_VERSION;
-    const char *model_path = NULL;
+    const char *model_path = NULL, *mode = NULL;
     int c, bad = 0, max_message = (int)cfg.max_message;
     optind = 1;
     opterr = 0;
@@ -145,6 +150,9 @@ int cmd_serve(int argc, char **argv)
             break;
         case O_MODEL:
             model_path = optarg;
+            break;
+        case O_MODE:
+            mode = optarg;
             break;
         case O_WEB:
             cfg.web = optarg;
@@ -223,29 +231,46 @@ int cmd_serve(int argc, char **argv)
     }
     cfg.max_message = (size_t)max_message;
 
-    if (model_path) {
-        if (access(model_path, R_OK) != 0) {
-            fprintf(stderr, "stride serve: --model %s: %s\n", model_path, strerror(errno));
-            return 1;
-        }
-        /* TODO(model): load the GPDM once here and share it (cfg.model, CTL_MODE_FULL) when
-         * core/gpdm.h has a loader; until then the controller runs without data. */
-        fprintf(stderr,
-                "stride serve: note: this build cannot load %s yet (GPDM loader not "
-                "merged): running ipm-only\n",
-                model_path);
-    }
-    cfg.model = NULL;
-    cfg.mode = CTL_MODE_IPM_ONLY;
-
-    st_error err = {0, ""};
-    if (srv_config_check(&cfg, &err) != ST_OK) {
-        fprintf(stderr, "stride serve: %s\n", err.msg);
+    if (mode && strcmp(mode, "full") && strcmp(mode, "ipm-only") && strcmp(mode, "gpdm-only")) {
+        fprintf(stderr, "stride serve: --mode %s: expected full, ipm-only or gpdm-only\n", mode);
         return 2;
     }
-    if (srv_run(&cfg, &err) != ST_OK) {
-        fprintf(stderr, "stride serve: %s\n", err.msg);
-        return 1;
+    gpdm_model *model = NULL;
+    if (model_path) {
+        char why[512];
+        size_t len = 0;
+        char *bytes = fileio_read_all(model_path, &len, why, sizeof why);
+        if (!bytes) {
+            fprintf(stderr, "stride serve: --model %s\n", why);
+            return 1;
+        }
+        st_error merr = {0, ""};
+        st_status st = gpdm_io_load((const unsigned char *)bytes, len, &model, &merr);
+        free(bytes);
+        if (st != ST_OK) {
+            fprintf(stderr, "stride serve: --model %s: %s\n", model_path, merr.msg);
+            return 1;
+        }
     }
-    return 0;
+    cfg.model = model;
+    if (!mode)
+        cfg.mode = model ? CTL_MODE_FULL : CTL_MODE_IPM_ONLY;
+    else if (strcmp(mode, "full") == 0)
+        cfg.mode = CTL_MODE_FULL;
+    else if (strcmp(mode, "ipm-only") == 0)
+        cfg.mode = CTL_MODE_IPM_ONLY;
+    else
+        cfg.mode = CTL_MODE_GPDM_ONLY;
+
+    st_error err = {0, ""};
+    int rc = 0;
+    if (srv_config_check(&cfg, &err) != ST_OK) {
+        fprintf(stderr, "stride serve: %s\n", err.msg);
+        rc = 2;
+    } else if (srv_run(&cfg, &err) != ST_OK) {
+        fprintf(stderr, "stride serve: %s\n", err.msg);
+        rc = 1;
+    }
+    gpdm_model_free(model);
+    return rc;
 }
