@@ -17,6 +17,7 @@ setup:
 build: setup
 	@cmake -S . -B $(BUILD) -DCMAKE_BUILD_TYPE=Release >/dev/null
 	@cmake --build $(BUILD) -j $(JOBS)
+	@tools/vendor-three.sh
 
 $(MODEL):
 	@$(BUILD)/stride train --out $(MODEL)
@@ -31,6 +32,7 @@ test:
 	@tools/setup.sh --test
 	@cmake -S . -B $(TBUILD) -DCMAKE_BUILD_TYPE=RelWithDebInfo -DSTRIDE_WERROR=ON >/dev/null
 	@cmake --build $(TBUILD) -j $(JOBS)
+	@tools/vendor-three.sh
 	@cd $(TBUILD) && ctest --output-on-failure -j $(JOBS)
 
 # The unit tests under AddressSanitizer + UndefinedBehaviorSanitizer.

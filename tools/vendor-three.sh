@@ -1,0 +1,44 @@
+#!/usr/bin/env bash
+# Copies the pinned three.js files the viewer imports from node_modules into web/vendor/three/
+# (git-ignored), keeping the package's relative layout so that three.module.js still finds
+# ./three.core.js. Only the add-ons the page imports are copied. Idempotent and quick: files
+# are rewritten only when they differ. Run by `make build` and `make test`.
+set -euo pipefail
+cd "$(dirname "$0")/.."
+
+want="0.187.0"
+src=node_modules/three
+dst=web/vendor/three
+
+if [ ! -f "$src/package.json" ]; then
+    echo "vendor-three: $src is missing; run 'npm ci' (tools/setup.sh does)" >&2
+    exit 1
+fi
+have=$(node -p "require('./$src/package.json').version")
+if [ "$have" != "$want" ]; then
+    echo "vendor-three: node_modules has three $have, the viewer is pinned to $want" >&2
+    exit 1
+fi
+rev=$(echo "$want" | cut -d. -f2)
+if ! grep -q "^const REVISION = '$rev'" "$src/build/three.core.js"; then
+    echo "vendor-three: $src/build/three.core.js is not REVISION $rev" >&2
+    exit 1
+fi
+
+# package path -> vendored path (the import map in web/index.html maps "three" and
+# "three/addons/" onto these).
+files=(
+    "build/three.module.js:build/three.module.js"
+    "build/three.core.js:build/three.core.js"
+    "examples/jsm/controls/OrbitControls.js:addons/controls/OrbitControls.js"
+    "LICENSE:LICENSE.txt"
+)
+for pair in "${files[@]}"; do
+    from="$src/${pair%%:*}"
+    to="$dst/${pair##*:}"
+    mkdir -p "$(dirname "$to")"
+    if ! cmp -s "$from" "$to"; then
+        cp "$from" "$to"
+    fi
+done
+printf '%s\n' "$want" >"$dst/VERSION.txt"

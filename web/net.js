@@ -1,0 +1,238 @@
+// net.js - the WebSocket connection to the daemon: subprotocol pose.v1 on the page's own
+// host and port (path /ws), acks, pings, statistics, and automatic reconnection with
+// exponential backoff. Messages are decoded by codec.js and re-dispatched as events:
+//   'status' {state, attempt, retryInMs, reason}   state: connecting|live|waiting|stopped
+//   'hello' msg, 'state' msg, 'error' msg, 'bye' msg, 'pong' msg
+//   'frame' {frame, arrivalMs}   (frame.q is only valid during the event: copy it)
+// The ack for a frame is sent after the 'frame' listeners ran (processing, not arrival,
+// is what the server's lag policy needs).
+
+import { SUBPROTOCOL, decodeBinaryFrame, decodeText, encodeAck, encodePing } from './codec.js';
+
+const BACKOFF_FIRST_MS = 500;
+const BACKOFF_MAX_MS = 8000;
+const PING_EVERY_MS = 2000;
+const FPS_WINDOW_MS = 1000;
+
+export function defaultUrl(loc = globalThis.location)
+{
+    const u = new URL('ws', loc.href);
+    u.protocol = loc.protocol === 'https:' ? 'wss:' : 'ws:';
+    u.search = '';
+    u.hash = '';
+    return u.href;
+}
+
+export class Connection extends EventTarget {
+    constructor(url = defaultUrl())
+    {
+        super();
+        this.url = url;
+        this.ws = null;
+        this.state = 'stopped';
+        this.attempt = 0;
+        this.retryTimer = 0;
+        this.pingTimer = 0;
+        this.retryAt = 0;
+        this.reason = '';
+        this.ackEveryMs = 250;
+        this.ackEveryFrames = 8;
+        this.reset();
+        this.reconnects = 0;
+    }
+
+    reset()
+    {
+        this.session = null;
+        this.hello = null;
+        this.frames = 0;
+        this.lastSeq = -1;
+        this.dropped = 0;
+        this.arrivals = [];
+        this.rttMs = NaN;
+        this.pings = new Map();
+        this.pingId = 0;
+        this.unacked = 0;
+        this.lastAckMs = 0;
+    }
+
+    start()
+    {
+        if (this.state !== 'stopped' && this.state !== 'waiting') return;
+        clearTimeout(this.retryTimer);
+        this.open();
+    }
+
+    stop()
+    {
+        clearTimeout(this.retryTimer);
+        clearInterval(this.pingTimer);
+        this.setState('stopped');
+        if (this.ws) this.ws.close(1000, 'bye');
+        this.ws = null;
+    }
+
+    // Sends a text message when connected; returns false (and drops it) otherwise.
+    send(text)
+    {
+        if (!this.ws || this.ws.readyState !== WebSocket.OPEN || this.state !== 'live') return false;
+        this.ws.send(text);
+        return true;
+    }
+
+    // Frames received in the last second.
+    fps(nowMs = performance.now())
+    {
+        const a = this.arrivals;
+        while (a.length && a[0] < nowMs - FPS_WINDOW_MS) a.shift();
+        return a.length;
+    }
+
+    setState(state, extra = {})
+    {
+        this.state = state;
+        this.dispatchEvent(new CustomEvent('status', {
+            detail: { state, attempt: this.attempt, retryInMs: 0, reason: this.reason, ...extra } }));
+    }
+
+    open()
+    {
+        this.reset();
+        this.setState('connecting');
+        let ws;
+        try {
+            ws = new WebSocket(this.url, [SUBPROTOCOL]);
+        } catch (e) {
+            this.reason = e.message;
+            this.scheduleRetry();
+            return;
+        }
+        ws.binaryType = 'arraybuffer';
+        this.ws = ws;
+        ws.onmessage = (ev) => this.onMessage(ev);
+        ws.onclose = (ev) => {
+            if (this.ws !== ws) return;
+            this.ws = null;
+            clearInterval(this.pingTimer);
+            if (!this.reason) this.reason = closeReason(ev);
+            if (this.state !== 'stopped') this.scheduleRetry();
+        };
+        // A failed connection also fires 'close', which schedules the retry; the browser
+        // already reports the failure itself.
+        ws.onerror = () => {};
+        ws.onopen = () => {
+            if (ws.protocol !== SUBPROTOCOL) {
+                this.reason = `server chose subprotocol "${ws.protocol}"`;
+                ws.close(1002, 'subprotocol');
+            }
+        };
+    }
+
+    scheduleRetry(minMs = 0)
+    {
+        clearTimeout(this.retryTimer);
+        this.attempt++;
+        const base = Math.min(BACKOFF_FIRST_MS * 2 ** (this.attempt - 1), BACKOFF_MAX_MS);
+        const wait = Math.max(minMs, base * (0.8 + 0.4 * Math.random()));
+        this.retryAt = performance.now() + wait;
+        this.setState('waiting', { retryInMs: wait });
+        this.retryTimer = setTimeout(() => {
+            this.reconnects++;
+            this.open();
+        }, wait);
+    }
+
+    onMessage(ev)
+    {
+        const now = performance.now();
+        let m;
+        try {
+            m = typeof ev.data === 'string' ? decodeText(ev.data) : { type: 'frame', ...decodeBinaryFrame(ev.data) };
+        } catch (e) {
+            this.dispatchEvent(new CustomEvent('error', { detail: { code: 'client_decode', message: e.message } }));
+            return;
+        }
+        switch (m.type) {
+        case 'frame':
+            this.onFrame(m, now);
+            break;
+        case 'hello':
+            this.onHello(m);
+            break;
+        case 'pong': {
+            const sent = this.pings.get(m.id);
+            if (sent !== undefined) {
+                this.pings.delete(m.id);
+                const rtt = now - sent;
+                this.rttMs = Number.isFinite(this.rttMs) ? this.rttMs + (rtt - this.rttMs) * 0.3 : rtt;
+            }
+            this.dispatchEvent(new CustomEvent('pong', { detail: m }));
+            break;
+        }
+        case 'bye':
+            this.reason = `server: ${m.reason || 'bye'}`;
+            this.dispatchEvent(new CustomEvent('bye', { detail: m }));
+            if (this.ws) {
+                // The server closes next; reconnect no sooner than it asked.
+                const ws = this.ws;
+                this.ws = null;
+                ws.close(1000, 'bye');
+                clearInterval(this.pingTimer);
+                this.scheduleRetry(Number(m.retry_after_ms) || 0);
+            }
+            break;
+        default:
+            this.dispatchEvent(new CustomEvent(m.type, { detail: m }));
+        }
+    }
+
+    onHello(m)
+    {
+        this.hello = m;
+        this.session = m.session ?? null;
+        if (m.limits && Number.isFinite(m.limits.ack_every_ms)) this.ackEveryMs = m.limits.ack_every_ms;
+        this.attempt = 0;
+        this.reason = '';
+        this.setState('live');
+        this.dispatchEvent(new CustomEvent('hello', { detail: m }));
+        clearInterval(this.pingTimer);
+        this.ping();
+        this.pingTimer = setInterval(() => this.ping(), PING_EVERY_MS);
+    }
+
+    onFrame(f, now)
+    {
+        if (this.state !== 'live') return; // frames before hello mean nothing
+        if (this.lastSeq >= 0 && f.seq > this.lastSeq + 1) this.dropped += f.seq - this.lastSeq - 1;
+        this.lastSeq = f.seq;
+        this.frames++;
+        this.arrivals.push(now);
+        if (this.arrivals.length > 400) this.fps(now);
+        this.dispatchEvent(new CustomEvent('frame', { detail: { frame: f, arrivalMs: now } }));
+        this.unacked++;
+        if (this.unacked >= this.ackEveryFrames || now - this.lastAckMs >= this.ackEveryMs) {
+            this.send(encodeAck(f.seq));
+            this.unacked = 0;
+            this.lastAckMs = now;
+        }
+    }
+
+    ping()
+    {
+        const id = ++this.pingId;
+        const now = performance.now();
+        this.pings.set(id, now);
+        for (const [k, t] of this.pings) if (t < now - 10000) this.pings.delete(k);
+        this.send(encodePing(id, now / 1000));
+    }
+}
+
+function closeReason(ev)
+{
+    const known = { 1000: 'closed', 1001: 'server going away', 1006: 'connection lost', 1008: 'refused (policy)',
+                    1009: 'message too large', 1011: 'server error', 1013: 'server busy',
+                    4001: 'unsupported protocol version', 4002: 'session limit', 4003: 'too slow',
+                    4004: 'idle' };
+    const what = known[ev.code] || `closed (${ev.code})`;
+    return ev.reason ? `${what}: ${ev.reason}` : what;
+}
