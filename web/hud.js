@@ -15,7 +15,7 @@ export class Hud {
         this.sticky = '';
     }
 
-    // s: { state, session, fps, rttMs, dropped, heading, terrain }
+    // s: { state, session, fps, rttMs, dropped (seq gaps seen), serverDropped, heading, terrain }
     update(s)
     {
         const e = this.el;
@@ -24,7 +24,7 @@ export class Hud {
         e.session.textContent = s.session ?? '-';
         e.fps.textContent = s.state === 'live' ? String(s.fps) : '-';
         e.rtt.textContent = Number.isFinite(s.rttMs) ? `${s.rttMs.toFixed(1)} ms` : '-';
-        e.dropped.textContent = String(s.dropped);
+        e.dropped.textContent = s.serverDropped ? `${s.dropped} (server ${s.serverDropped})` : String(s.dropped);
         e.heading.textContent = Number.isFinite(s.heading) ? `${((s.heading * 180) / Math.PI).toFixed(0)}°` : '-';
         e.terrain.textContent = s.terrain || '-';
         if (this.noticeUntil && performance.now() > this.noticeUntil) {

@@ -5,16 +5,19 @@
 import { Timer } from 'three';
 
 import { writeBvh } from './bvh.js';
-import { encodeControl, encodeReset, encodeTerrain } from './codec.js';
+import { FLAG_TERRAIN, encodeControl, encodeReset, encodeSubscribe, encodeTerrain } from './codec.js';
 import { Hud } from './hud.js';
 import { Connection } from './net.js';
 import { Panel } from './panel.js';
 import { Playout } from './playout.js';
 import { Recorder } from './recorder.js';
 import { frameHeading, frameRoot, jointWorldPositions, poseModelFromHello } from './skeleton.js';
-import { Steering } from './steer.js';
-import { Viewer } from './viewer.js';
 import { readState } from './state.js';
+import { Steering } from './steer.js';
+import { LAYOUTS, terrainHeight } from './terrain.js';
+import { Viewer } from './viewer.js';
+
+const STATE_HZ = 10; // footstep markers follow each step closely
 
 const canvas = document.getElementById('view');
 const viewer = new Viewer(canvas);
@@ -26,9 +29,6 @@ let dt = 1 / 36;
 let playout = null;
 let recorder = null;
 let pose = null;
-let controlSeq = 0;
-let terrainChoice = { kind: 'flat', params: null };
-let terrainName = 'flat';
 let serverErrors = 0;
 let clientErrors = 0;
 const latest = { seq: -1, t: NaN, heading: NaN, root: [NaN, NaN, NaN] };
@@ -36,16 +36,48 @@ const render = { ticks: 0, held: 0, backwards: 0, t: NaN, lag: NaN, fps: 0 };
 let lastBvh = null;
 let serverState = null;
 
-const steering = new Steering(viewer, (dir) => conn.send(encodeControl(++controlSeq, dir)));
+// Terrain: the server does not echo features, so the page draws what it sent once the
+// server confirms it (the first frame with the terrain flag); an error naming the message's
+// seq rejects it. `terrain.features` is the confirmed terrain; `layout` is the panel choice
+// and where it was placed (kept when only the step sizes change).
+const terrain = { features: [], name: 'flat', pending: [], layout: null };
+
+function sendTerrain(name, op, features)
+{
+    const seq = conn.nextSeq();
+    if (!conn.send(encodeTerrain(seq, op, features))) return false;
+    const after = op === 'clear' ? [] : op === 'add' ? [...terrain.features, ...features] : features;
+    terrain.pending.push({ seq, name, features: after });
+    return true;
+}
+
+function placeLayout(kind, params, refresh)
+{
+    if (kind === 'flat') {
+        terrain.layout = null;
+        return sendTerrain('flat', 'clear');
+    }
+    if (!(refresh && terrain.layout && terrain.layout.kind === kind)) {
+        const [x, , z] = latest.root;
+        if (!Number.isFinite(x)) return false;
+        const h = Number.isFinite(latest.heading) ? latest.heading : 0;
+        terrain.layout = { kind, at: { x, z, heading: h, ground: terrainHeight(terrain.features, x, z) },
+                           base: terrain.features.slice() };
+    }
+    const { at, base } = terrain.layout;
+    const { op, features } = LAYOUTS[kind](at, params, base);
+    return sendTerrain(kind, op, features);
+}
+
+const steering = new Steering(viewer, (dir) => conn.send(encodeControl(conn.nextSeq(), dir)));
 
 const panel = new Panel({
-    onTerrain(kind, params) {
-        terrainChoice = { kind, params };
-        conn.send(encodeTerrain(kind, params || undefined));
+    onTerrain(kind, params, refresh) {
+        placeLayout(kind, params, refresh);
     },
     onReset() {
         steering.clear();
-        conn.send(encodeReset());
+        conn.send(encodeReset(conn.nextSeq()));
     },
     onRecord(on) {
         if (!recorder) return 0;
@@ -102,28 +134,45 @@ conn.addEventListener('hello', (e) => {
         conn.stop();
         return;
     }
-    dt = Number(m.dt) > 0 ? Number(m.dt) : 1 / (Number(m.rate_hz) || 36);
+    dt = Number(m.dt) > 0 ? Number(m.dt) : 1 / (Number(m.fps) || 36);
     playout = new Playout(model, dt);
     recorder = new Recorder(model, dt);
     pose = new Float32Array(model.ndof);
     viewer.setSkeleton(model);
-    viewer.setTerrain([]);
     viewer.setFootsteps(null, null);
-    panel.allow(m.terrains);
     serverState = null;
-    terrainName = 'flat';
-    // A new session starts on flat ground at the origin: restore the user's terrain choice.
-    if (terrainChoice.kind !== 'flat') conn.send(encodeTerrain(terrainChoice.kind, terrainChoice.params));
     steering.clear();
+    latest.seq = -1;
+    latest.root = [NaN, NaN, NaN];
+    latest.heading = NaN;
+    conn.send(encodeSubscribe(conn.nextSeq(), { stateHz: STATE_HZ }));
+    // A new session starts from the hello's terrain (flat); a reconnect restores the terrain
+    // the user had (world coordinates, as it was).
+    const had = terrain.features;
+    terrain.pending = [];
+    terrain.features = Array.isArray(m.terrain && m.terrain.features) ? m.terrain.features : [];
+    viewer.setTerrain(terrain.features);
+    if (had.length && !terrain.features.length) {
+        sendTerrain(terrain.name, 'set', had);
+    } else {
+        terrain.name = terrain.features.length ? 'custom' : 'flat';
+        panel.set(terrain.name === 'flat' ? 'flat' : '');
+    }
 });
 
 conn.addEventListener('frame', (e) => {
     const { frame, arrivalMs } = e.detail;
     if (!model) return;
-    if (frame.ndof < model.ndof) {
+    if (frame.ndof !== model.ndof) {
         clientErrors++;
         console.error(`frame has ${frame.ndof} DOFs, hello said ${model.ndof}`);
         return;
+    }
+    if (frame.flags & FLAG_TERRAIN && terrain.pending.length) {
+        const p = terrain.pending.shift();
+        terrain.features = p.features;
+        terrain.name = p.name;
+        viewer.setTerrain(terrain.features);
     }
     playout.push(frame.seq, frame.t, frame.q, arrivalMs);
     recorder.push(frame.seq, frame.q);
@@ -136,15 +185,19 @@ conn.addEventListener('frame', (e) => {
 
 conn.addEventListener('state', (e) => {
     serverState = readState(e.detail);
-    if (serverState.features) viewer.setTerrain(serverState.features);
-    if (serverState.terrain) terrainName = serverState.terrain;
     viewer.setFootsteps(serverState.footCurrent, serverState.footNext);
 });
 
 conn.addEventListener('error', (e) => {
     const m = e.detail;
-    serverErrors++;
-    console.warn(`server error ${m.code}: ${m.message}`);
+    const i = terrain.pending.findIndex((p) => p.seq === m.seq);
+    if (i >= 0) {
+        terrain.pending.splice(i, 1);
+        panel.set(terrain.name);
+    }
+    if (m.code === 'client_decode') clientErrors++;
+    else serverErrors++;
+    console.warn(`${m.code === 'client_decode' ? 'client' : 'server'} error ${m.code}: ${m.message}`);
     hud.flash(`${m.code}: ${m.message}`, 5);
 });
 
@@ -183,7 +236,8 @@ function animate(ts)
     if (now - hudAt > 250) {
         hudAt = now;
         hud.update({ state: conn.state, session: conn.session, fps: conn.fps(now), rttMs: conn.rttMs,
-                     dropped: conn.dropped, heading: latest.heading, terrain: terrainName });
+                     dropped: conn.dropped, serverDropped: serverState ? serverState.framesDropped : 0,
+                     heading: latest.heading, terrain: terrain.name });
     }
 }
 viewer.renderer.setAnimationLoop(animate);
@@ -205,9 +259,11 @@ const getters = {
     root: () => latest.root.slice(),
     desired: () => (steering.dir ? steering.dir.slice() : null),
     controlsSent: () => steering.sent,
-    terrain: () => terrainName,
-    terrainFeatures: () => JSON.parse(JSON.stringify(viewer.terrainFeatures)),
+    terrain: () => terrain.name,
+    terrainFeatures: () => JSON.parse(JSON.stringify(terrain.features)),
+    terrainPending: () => terrain.pending.length,
     footsteps: () => (serverState ? { current: serverState.footCurrent, next: serverState.footNext } : null),
+    serverState: () => (serverState ? JSON.parse(JSON.stringify(serverState)) : null),
     render: () => ({ ...render }),
     serverErrors: () => serverErrors,
     clientErrors: () => clientErrors,

@@ -41,6 +41,13 @@ export class Connection extends EventTarget {
         this.reconnects = 0;
     }
 
+    // The client's message counter (PROTOCOL.md section 2): errors echo it.
+    nextSeq()
+    {
+        this.msgSeq = (this.msgSeq + 1) >>> 0;
+        return this.msgSeq;
+    }
+
     reset()
     {
         this.session = null;
@@ -51,7 +58,7 @@ export class Connection extends EventTarget {
         this.arrivals = [];
         this.rttMs = NaN;
         this.pings = new Map();
-        this.pingId = 0;
+        this.msgSeq = 0;
         this.unacked = 0;
         this.lastAckMs = 0;
     }
@@ -160,9 +167,9 @@ export class Connection extends EventTarget {
             this.onHello(m);
             break;
         case 'pong': {
-            const sent = this.pings.get(m.id);
+            const sent = this.pings.get(m.seq);
             if (sent !== undefined) {
-                this.pings.delete(m.id);
+                this.pings.delete(m.seq);
                 const rtt = now - sent;
                 this.rttMs = Number.isFinite(this.rttMs) ? this.rttMs + (rtt - this.rttMs) * 0.3 : rtt;
             }
@@ -190,7 +197,7 @@ export class Connection extends EventTarget {
     {
         this.hello = m;
         this.session = m.session ?? null;
-        if (m.limits && Number.isFinite(m.limits.ack_every_ms)) this.ackEveryMs = m.limits.ack_every_ms;
+        if (m.limits && Number.isFinite(m.limits.ack_interval_ms)) this.ackEveryMs = Math.min(m.limits.ack_interval_ms, 250);
         this.attempt = 0;
         this.reason = '';
         this.setState('live');
@@ -203,6 +210,7 @@ export class Connection extends EventTarget {
     onFrame(f, now)
     {
         if (this.state !== 'live') return; // frames before hello mean nothing
+        if (!f.q) return;                  // a reserved frame kind: skip it
         if (this.lastSeq >= 0 && f.seq > this.lastSeq + 1) this.dropped += f.seq - this.lastSeq - 1;
         this.lastSeq = f.seq;
         this.frames++;
@@ -219,20 +227,19 @@ export class Connection extends EventTarget {
 
     ping()
     {
-        const id = ++this.pingId;
+        const seq = this.nextSeq();
         const now = performance.now();
-        this.pings.set(id, now);
+        this.pings.set(seq, now);
         for (const [k, t] of this.pings) if (t < now - 10000) this.pings.delete(k);
-        this.send(encodePing(id, now / 1000));
+        this.send(encodePing(seq, now / 1000));
     }
 }
 
 function closeReason(ev)
 {
     const known = { 1000: 'closed', 1001: 'server going away', 1006: 'connection lost', 1008: 'refused (policy)',
-                    1009: 'message too large', 1011: 'server error', 1013: 'server busy',
-                    4001: 'unsupported protocol version', 4002: 'session limit', 4003: 'too slow',
-                    4004: 'idle' };
+                    1009: 'message too large', 1011: 'server error', 1013: 'server full',
+                    4002: 'too many sessions from this address', 4003: 'too slow', 4004: 'idle' };
     const what = known[ev.code] || `closed (${ev.code})`;
     return ev.reason ? `${what}: ${ev.reason}` : what;
 }

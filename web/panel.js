@@ -1,6 +1,7 @@
-// panel.js - the terrain panel (flat, stairs up, stairs down, presets, rise/run/count
-// sliders) and the recording controls (Record / Stop, Download BVH of the last N seconds).
-// It reports what the user chose through callbacks; main.js sends the messages.
+// panel.js - the terrain panel (flat, stairs up, stairs down, up-and-over and boxes layouts,
+// step presets, rise/run/count sliders) and the recording controls (Record / Stop, Download
+// BVH of the last N seconds). It reports what the user chose through callbacks; main.js
+// places the layout and sends the messages.
 
 const $ = (id) => document.getElementById(id);
 
@@ -12,8 +13,9 @@ export const PRESETS = {
 };
 
 export class Panel {
-    // onTerrain(kind, params) for every terrain choice; onReset(); onRecord(on) -> frames
-    // recorded when turning off; onDownload(seconds).
+    // onTerrain(kind, params, refresh) for every terrain choice (refresh: only the step
+    // sizes changed, keep the layout where it is); onReset(); onRecord(on) -> frames recorded
+    // when turning off; onDownload(seconds) -> a line to show.
     constructor({ onTerrain, onReset, onRecord, onDownload })
     {
         this.kind = 'flat';
@@ -30,15 +32,15 @@ export class Panel {
             if (!p) return;
             for (const k of Object.keys(this.sliders)) this.sliders[k].value = String(p[k]);
             this.showValues();
-            if (this.kind !== 'flat') this.send();
+            if (this.usesSteps()) this.send(true);
         });
         for (const s of Object.values(this.sliders)) {
             s.addEventListener('input', () => {
                 this.preset.value = '';
                 this.showValues();
-                if (this.kind === 'flat') return;
+                if (!this.usesSteps()) return;
                 clearTimeout(this.debounce);
-                this.debounce = setTimeout(() => this.send(), 250);
+                this.debounce = setTimeout(() => this.send(true), 250);
             });
         }
         $('reset').addEventListener('click', () => onReset());
@@ -71,18 +73,24 @@ export class Panel {
     {
         this.kind = kind;
         this.mark();
-        this.send();
+        this.send(false);
     }
 
-    send()
+    usesSteps()
     {
-        this.onTerrain(this.kind, this.kind === 'flat' ? null : this.params());
+        return this.kind === 'stairs_up' || this.kind === 'stairs_down' || this.kind === 'up_and_over';
     }
 
-    // Offer only the terrain kinds the server lists (hello.terrains), when it lists them.
-    allow(kinds)
+    send(refresh)
     {
-        for (const b of this.buttons) b.disabled = Array.isArray(kinds) && !kinds.includes(b.dataset.terrain);
+        this.onTerrain(this.kind, this.params(), refresh);
+    }
+
+    // Shows a kind as current without sending (after a reconnect or a rejected message).
+    set(kind)
+    {
+        this.kind = kind;
+        this.mark();
     }
 
     mark()

@@ -3,7 +3,7 @@
 //
 // Pure (no DOM, no WebSocket): imported by the page and by the Node tests.
 //
-// Convention (core/skel.h, stated again in hello.skeleton): a frame is `ndof` numbers, root
+// Convention (protocol/PROTOCOL.md section 2, core/skel.h): a frame is `ndof` numbers, root
 // position in metres (world) and rotations in radians. Each joint's local rotation is the
 // product of elementary rotations in the joint's `order` ("ZXY" means R = Rz * Rx * Ry,
 // intrinsic); an axis that is not a DOF takes the joint's `fixed` value. When a hello gives no
@@ -58,9 +58,17 @@ export function poseModelFromHello(skel)
 {
     if (!skel || !Array.isArray(skel.joints) || !Array.isArray(skel.dofs))
         throw new Error('hello: skeleton.joints and skeleton.dofs are required');
-    if (skel.units && skel.units !== 'm') throw new Error(`hello: units "${skel.units}" (want "m")`);
-    if (skel.up && skel.up !== '+y' && skel.up !== 'y') throw new Error(`hello: up axis "${skel.up}" (want "+y")`);
+    const length = skel.units && typeof skel.units === 'object' ? skel.units.length : skel.units;
+    if (length && length !== 'm') throw new Error(`hello: length unit "${length}" (want "m")`);
+    const angle = skel.units && typeof skel.units === 'object' ? skel.units.angle : 'rad';
+    if (angle && angle !== 'rad') throw new Error(`hello: angle unit "${angle}" (want "rad")`);
+    const up = skel.axes ? skel.axes.up : skel.up;
+    if (up && up !== '+y') throw new Error(`hello: up axis "${up}" (want "+y")`);
+    const conv = skel.rotation && skel.rotation.convention;
+    if (conv && conv !== 'intrinsic') throw new Error(`hello: rotation convention "${conv}" (want "intrinsic")`);
     const joints = skel.joints.map((j, idx) => {
+        if (j.index !== undefined && j.index !== idx)
+            throw new Error(`hello: joints must be listed in index order (joint ${idx} says index=${j.index})`);
         const parent = Number.isInteger(j.parent) ? j.parent : -1;
         if (idx === 0 ? parent !== -1 : !(parent >= 0 && parent < idx))
             throw new Error(`hello: joint ${idx} (${j.name}): parent must come first`);
@@ -82,8 +90,8 @@ export function poseModelFromHello(skel)
     joints.forEach((j, i) => { if (j.parent >= 0) joints[j.parent].children.push(i); });
     const byName = new Map(joints.map((j, i) => [j.name, i]));
     const dofs = skel.dofs.map((d, pos) => {
-        const i = Number.isInteger(d.i) ? d.i : pos;
-        if (i !== pos) throw new Error(`hello: dofs must be listed in order (dof ${pos} says i=${d.i})`);
+        const i = Number.isInteger(d.index) ? d.index : Number.isInteger(d.i) ? d.i : pos;
+        if (i !== pos) throw new Error(`hello: dofs must be listed in index order (dof ${pos} says index=${i})`);
         const ji = typeof d.joint === 'number' ? d.joint : byName.get(d.joint);
         if (!(ji >= 0 && ji < joints.length)) throw new Error(`hello: dof ${pos}: unknown joint "${d.joint}"`);
         const { translation, axis } = dofKindAxis(d);
@@ -99,6 +107,10 @@ export function poseModelFromHello(skel)
                     throw new Error(`hello: joint ${j.name}: DOF axis ${AXES[r.axis]} not in order ${j.order}`);
         }
     }
+    if (Number.isInteger(skel.ndof) && skel.ndof !== dofs.length)
+        throw new Error(`hello: ndof ${skel.ndof} but ${dofs.length} dofs listed`);
+    if (Number.isInteger(skel.njoints) && skel.njoints !== joints.length)
+        throw new Error(`hello: njoints ${skel.njoints} but ${joints.length} joints listed`);
     return { name: skel.name || 'skeleton', units: 'm', joints, ndof: dofs.length, dofs, root: 0 };
 }
 

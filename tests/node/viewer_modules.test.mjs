@@ -12,11 +12,11 @@ import { Vector3 } from 'three';
 import { BVHLoader } from 'three/addons/loaders/BVHLoader.js';
 
 import { writeBvh } from '../../web/bvh.js';
-import { decodeBinaryFrame, decodeText, encodeBinaryFrame, encodeControl, encodeTerrain } from '../../web/codec.js';
+import { decodeBinaryFrame, decodeText, encodeAck, encodeBinaryFrame, encodeControl, encodeTerrain } from '../../web/codec.js';
 import { Playout } from '../../web/playout.js';
 import { fillGaps } from '../../web/recorder.js';
 import { frameHeading, jointWorldPositions, poseModelFromHello } from '../../web/skeleton.js';
-import { terrainHeight } from '../../web/terrain.js';
+import { LAYOUTS, terrainHeight } from '../../web/terrain.js';
 
 const here = path.dirname(fileURLToPath(import.meta.url));
 const root = process.env.STRIDE_ROOT || path.resolve(here, '..', '..');
@@ -150,7 +150,7 @@ test('BVH of a reduced skeleton: channel orders per joint, fixed axes written, e
 
 test('hello validation names the problem', () => {
     const h = hello31();
-    assert.throws(() => poseModelFromHello({ ...h, units: 'cm' }), /units/);
+    assert.throws(() => poseModelFromHello({ ...h, units: { length: 'cm', angle: 'rad' } }), /length unit/);
     const bad = hello31();
     bad.joints[2].parent = 5;
     assert.throws(() => poseModelFromHello(bad), /parent/);
@@ -196,9 +196,13 @@ test('text codec: JSON frames take the binary shape; client messages', () => {
     assert.throws(() => decodeText('{"x":1}'), /type/);
     assert.deepEqual(JSON.parse(encodeControl(3, [0.6, -0.8])), { type: 'control', seq: 3, dir: [0.6, -0.8] });
     assert.throws(() => encodeControl(1, [NaN, 0]), /finite/);
-    assert.deepEqual(JSON.parse(encodeTerrain('stairs_up', { rise: 0.17, run: 0.28, count: 8 })),
-                     { type: 'terrain', kind: 'stairs_up', params: { rise: 0.17, run: 0.28, count: 8 } });
-    assert.deepEqual(JSON.parse(encodeTerrain('flat')), { type: 'terrain', kind: 'flat' });
+    const st = { kind: 'stairs', x: 1, z: 2, heading: 0.5, rise: 0.17, run: 0.28, width: 2, count: 8, down: 0, landing: 6 };
+    assert.deepEqual(JSON.parse(encodeTerrain(4, 'set', [st])),
+                     { type: 'terrain', seq: 4, op: 'set', features: [{ ...st, down: false }] });
+    assert.deepEqual(JSON.parse(encodeTerrain(5, 'clear')), { type: 'terrain', seq: 5, op: 'clear' });
+    assert.throws(() => encodeTerrain(6, 'set', []), /non-empty/);
+    assert.throws(() => encodeControl(7, [0, 0]), /zero/);
+    assert.deepEqual(JSON.parse(encodeAck(12)), { type: 'ack', frame: 12 });
 });
 
 test('playout: 36 FPS with jitter rendered at 60 Hz is monotonic, exact on linear motion, rarely held', () => {
@@ -258,4 +262,26 @@ test('terrain heights: stairs up and down along their heading, boxes', () => {
     const box = { kind: 'box', x: 0, z: 0, heading: Math.PI / 4, sx: 1, sz: 0.2, height: 0.3 };
     assert.equal(terrainHeight([box], 0.3, -0.3), 0.3); // along its own x = (cos h, -sin h)
     assert.equal(terrainHeight([box], 0.3, 0.3), 0);
+});
+
+test('terrain layouts: stairs up ahead of the character, stairs down from where it stands', () => {
+    const p = { rise: 0.2, run: 0.3, count: 5 };
+    const at = { x: 1, z: 1, heading: Math.PI / 2, ground: 0 };
+    const up = LAYOUTS.stairs_up(at, p);
+    assert.equal(up.op, 'set');
+    assert.equal(terrainHeight(up.features, 1, 1), 0, 'the character stays on the floor');
+    assert.ok(Math.abs(terrainHeight(up.features, 1 + 1.2 + 0.1, 1) - 0.2) < 1e-9, 'first step ahead along +X');
+    assert.ok(Math.abs(terrainHeight(up.features, 1 + 1.2 + 1.5 + 1, 1) - 1.0) < 1e-9, 'landing on top');
+    // On that landing, "stairs down" continues the surface under the character and ends on the floor.
+    const top = { x: 1 + 1.2 + 1.5 + 1, z: 1, heading: Math.PI / 2, ground: 1.0 };
+    const down = LAYOUTS.stairs_down(top, { rise: 0.17, run: 0.3, count: 5 }, up.features);
+    assert.equal(down.features.length, 2);
+    assert.ok(Math.abs(terrainHeight(down.features, top.x, 1) - 1.0) < 1e-9);
+    const last = down.features[1];
+    assert.ok(last.down && last.count * last.rise > 0.999 && last.rise <= 0.3 && last.rise >= 0.05);
+    assert.equal(terrainHeight(down.features, top.x + 1.2 + last.count * last.run + 0.01, 1.9), 0);
+    // On the floor, "stairs down" goes up and over.
+    const over = LAYOUTS.stairs_down(at, p, []);
+    assert.equal(over.features.length, 2);
+    assert.ok(over.features[1].down);
 });
