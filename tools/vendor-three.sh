@@ -42,3 +42,14 @@ for pair in "${files[@]}"; do
     fi
 done
 printf '%s\n' "$want" >"$dst/VERSION.txt"
+
+# The CSP hash of the inline import map (a server sending `script-src 'self'` must allow it):
+# sha256 of the exact text between <script type="importmap"> and </script>, base64.
+node -e '
+const fs = require("fs");
+const html = fs.readFileSync("web/index.html", "utf8");
+const m = html.match(/<script type="importmap">([\s\S]*?)<\/script>/);
+if (!m) { console.error("vendor-three: no import map in web/index.html"); process.exit(1); }
+const h = require("crypto").createHash("sha256").update(m[1], "utf8").digest("base64");
+fs.writeFileSync("web/vendor/importmap.csp.txt", `sha256-${h}\n`);
+'

@@ -111,17 +111,18 @@ const panel = new Panel({
     },
 });
 
-conn.addEventListener('status', (e) => {
-    const s = e.detail;
-    if (s.state === 'waiting') {
-        const secs = Math.max(1, Math.round(s.retryInMs / 1000));
-        hud.connection(`Disconnected (${s.reason || 'connection lost'}): reconnecting in ${secs} s, attempt ${s.attempt}`);
-    } else if (s.state === 'connecting' && s.attempt > 0) {
-        hud.connection(`Reconnecting (attempt ${s.attempt})…`);
-    } else if (s.state === 'live') {
+function connectionNotice(now = performance.now())
+{
+    if (conn.state === 'waiting') {
+        const secs = Math.max(0, Math.ceil((conn.retryAt - now) / 1000));
+        hud.connection(`Disconnected (${conn.reason || 'connection lost'}): reconnecting in ${secs} s, attempt ${conn.attempt}`);
+    } else if (conn.state === 'connecting' && conn.attempt > 0) {
+        hud.connection(`Reconnecting (attempt ${conn.attempt})…`);
+    } else if (conn.state === 'live') {
         hud.connection('');
     }
-});
+}
+conn.addEventListener('status', () => connectionNotice());
 
 conn.addEventListener('hello', (e) => {
     const m = e.detail;
@@ -235,6 +236,7 @@ function animate(ts)
     }
     if (now - hudAt > 250) {
         hudAt = now;
+        connectionNotice(now);
         hud.update({ state: conn.state, session: conn.session, fps: conn.fps(now), rttMs: conn.rttMs,
                      dropped: conn.dropped, serverDropped: serverState ? serverState.framesDropped : 0,
                      heading: latest.heading, terrain: terrain.name });

@@ -43,6 +43,8 @@ export class Panel {
                 this.debounce = setTimeout(() => this.send(true), 250);
             });
         }
+        // After a slider or select is used, give the keys back to steering.
+        for (const el of [...Object.values(this.sliders), this.preset]) el.addEventListener('change', () => el.blur());
         $('reset').addEventListener('click', () => onReset());
         const rec = $('record');
         rec.addEventListener('click', () => {

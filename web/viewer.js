@@ -44,7 +44,7 @@ export class Viewer {
     constructor(canvas)
     {
         this.canvas = canvas;
-        const r = new THREE.WebGLRenderer({ canvas, antialias: true, preserveDrawingBuffer: true });
+        const r = new THREE.WebGLRenderer({ canvas, antialias: true });
         r.setPixelRatio(Math.min(window.devicePixelRatio || 1, 2));
         r.shadowMap.enabled = true;
         r.shadowMap.type = THREE.PCFShadowMap;
