@@ -257,6 +257,7 @@ const getters = {
     fps: () => conn.fps(),
     rttMs: () => conn.rttMs,
     reconnects: () => conn.reconnects,
+    closeReasons: () => conn.closeReasons.slice(),
     heading: () => latest.heading,
     root: () => latest.root.slice(),
     desired: () => (steering.dir ? steering.dir.slice() : null),

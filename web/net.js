@@ -5,7 +5,9 @@
 //   'hello' msg, 'state' msg, 'error' msg, 'bye' msg, 'pong' msg
 //   'frame' {frame, arrivalMs}   (frame.q is only valid during the event: copy it)
 // The ack for a frame is sent after the 'frame' listeners ran (processing, not arrival,
-// is what the server's lag policy needs).
+// is what the server's lag policy needs): every ACK_EVERY_FRAMES frames or ack interval,
+// and once more shortly after the last frame of a burst, so that a stream the server paused
+// for lag (it waits for acks to catch up) always gets the ack that resumes it.
 
 import { SUBPROTOCOL, decodeBinaryFrame, decodeText, encodeAck, encodePing } from './codec.js';
 
@@ -13,6 +15,8 @@ const BACKOFF_FIRST_MS = 500;
 const BACKOFF_MAX_MS = 8000;
 const PING_EVERY_MS = 2000;
 const FPS_WINDOW_MS = 1000;
+const ACK_EVERY_FRAMES = 4;
+const TRAILING_ACK_MS = 60;
 
 export function defaultUrl(loc = globalThis.location)
 {
@@ -36,9 +40,10 @@ export class Connection extends EventTarget {
         this.retryAt = 0;
         this.reason = '';
         this.ackEveryMs = 250;
-        this.ackEveryFrames = 8;
+        this.ackTimer = 0;
         this.reset();
         this.reconnects = 0;
+        this.closeReasons = []; // the last few, for the HUD and tests
     }
 
     // The client's message counter (PROTOCOL.md section 2): errors echo it.
@@ -61,6 +66,7 @@ export class Connection extends EventTarget {
         this.msgSeq = 0;
         this.unacked = 0;
         this.lastAckMs = 0;
+        this.processedSeq = -1;
     }
 
     start()
@@ -138,6 +144,8 @@ export class Connection extends EventTarget {
     scheduleRetry(minMs = 0)
     {
         clearTimeout(this.retryTimer);
+        this.closeReasons.push(this.reason);
+        if (this.closeReasons.length > 8) this.closeReasons.shift();
         this.attempt++;
         const base = Math.min(BACKOFF_FIRST_MS * 2 ** (this.attempt - 1), BACKOFF_MAX_MS);
         const wait = Math.max(minMs, base * (0.8 + 0.4 * Math.random()));
@@ -217,11 +225,19 @@ export class Connection extends EventTarget {
         this.arrivals.push(now);
         if (this.arrivals.length > 400) this.fps(now);
         this.dispatchEvent(new CustomEvent('frame', { detail: { frame: f, arrivalMs: now } }));
+        this.processedSeq = f.seq;
         this.unacked++;
-        if (this.unacked >= this.ackEveryFrames || now - this.lastAckMs >= this.ackEveryMs) {
-            this.send(encodeAck(f.seq));
+        if (this.unacked >= ACK_EVERY_FRAMES || now - this.lastAckMs >= this.ackEveryMs) this.ack();
+        else if (!this.ackTimer) this.ackTimer = setTimeout(() => { this.ackTimer = 0; this.ack(); }, TRAILING_ACK_MS);
+    }
+
+    // Acks the newest frame the listeners have processed, if not acked yet.
+    ack()
+    {
+        if (this.unacked === 0 || this.processedSeq < 0) return;
+        if (this.send(encodeAck(this.processedSeq))) {
             this.unacked = 0;
-            this.lastAckMs = now;
+            this.lastAckMs = performance.now();
         }
     }
 

@@ -3,14 +3,17 @@
 // The network side pushes every received frame (server session time t, local arrival time);
 // the render side asks for the pose at "now". Arrival times are mapped to session time with
 // an offset tracked as the minimum of (arrival - t) over a sliding window (network delay only
-// ever adds), smoothed so the rendered clock never jumps; rendering runs `delay` behind the
-// newest frame (one frame period plus twice the measured jitter) and interpolates between the
-// two bracketing frames. Pure: no DOM; the caller passes times in milliseconds.
+// ever adds; a delay that grew is followed after RECENT_MS), smoothed so the rendered clock
+// never jumps; rendering runs `delay` behind the newest frame (one frame period plus twice the
+// measured jitter) and interpolates between the two bracketing frames; the rendered clock
+// never runs backwards. Pure: no DOM; the caller passes times in milliseconds.
 
 import { lerpFrame } from './skeleton.js';
 
 const WINDOW_MS = 2000;
 const SNAP_MS = 250;
+const REANCHOR_MS = 1000;
+const RECENT_MS = 500;
 
 export class Playout {
     // model: from poseModelFromHello; dt: frame period in seconds; capacity: frames kept.
@@ -61,13 +64,28 @@ export class Playout {
         const s = this.samples;
         s.push([arrivalMs, off]);
         while (s.length && s[0][0] < arrivalMs - WINDOW_MS) s.shift();
-        let target = Infinity;
-        for (const x of s) if (x[1] < target) target = x[1];
+        let winMin = Infinity;
+        let recentMin = Infinity;
+        for (const x of s) {
+            if (x[1] < winMin) winMin = x[1];
+            if (x[0] >= arrivalMs - RECENT_MS && x[1] < recentMin) recentMin = x[1];
+        }
+        let target = winMin;
+        if (recentMin > winMin + 2 * this.dt * 1000) {
+            // Every recent frame is late: the path delay grew. Follow it now rather than
+            // when the old minimum leaves the window (rendering ahead of the stream stutters).
+            target = recentMin;
+            while (s.length && s[0][0] < arrivalMs - RECENT_MS) s.shift();
+        }
         if (!Number.isFinite(this.offset) || Math.abs(target - this.offset) > SNAP_MS) {
+            // A big change of path delay (a stall, a pause): re-anchor. The rendered clock
+            // still never runs backwards: if arrivals became later, it holds until the stream
+            // catches up, unless that would be a long freeze.
+            if (target > this.offset + REANCHOR_MS) this.lastRenderT = -Infinity;
             this.offset = target;
-            this.lastRenderT = -Infinity;
         } else {
-            this.offset += (target - this.offset) * 0.05;
+            // Too early (starving) is corrected fast, too late (extra latency) slowly.
+            this.offset += (target - this.offset) * (target > this.offset ? 0.25 : 0.05);
         }
         this.jitter += (Math.min(off - target, 200) - this.jitter) * 0.05;
     }

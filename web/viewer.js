@@ -44,9 +44,13 @@ export class Viewer {
     constructor(canvas)
     {
         this.canvas = canvas;
-        const r = new THREE.WebGLRenderer({ canvas, antialias: true });
-        r.setPixelRatio(Math.min(window.devicePixelRatio || 1, 2));
-        r.shadowMap.enabled = true;
+        // A software rasteriser (SwiftShader, llvmpipe: headless browsers, machines without a
+        // GPU) gets no multisampling and no shadows, so the page stays responsive.
+        const quality = new URLSearchParams(window.location.search).get('quality');
+        this.software = quality === 'low' || (quality !== 'high' && softwareRenderer());
+        const r = new THREE.WebGLRenderer({ canvas, antialias: !this.software });
+        r.setPixelRatio(this.software ? 1 : Math.min(window.devicePixelRatio || 1, 2));
+        r.shadowMap.enabled = !this.software;
         r.shadowMap.type = THREE.PCFShadowMap;
         this.renderer = r;
 
@@ -235,19 +239,11 @@ export class Viewer {
         const mat = new THREE.MeshStandardMaterial({ color: COLORS.terrain, roughness: 0.8 });
         const edge = new THREE.LineBasicMaterial({ color: COLORS.terrainEdge });
         for (const f of this.terrainFeatures) {
-            for (const b of terrainBlocks(f)) {
-                const geo = new THREE.BoxGeometry(b.sx, b.h, b.sz);
-                const m = new THREE.Mesh(geo, mat);
-                m.position.set(b.x, b.h / 2, b.z);
-                m.rotation.y = b.heading;
-                m.castShadow = true;
-                m.receiveShadow = true;
-                this.terrainGroup.add(m);
-                const lines = new THREE.LineSegments(new THREE.EdgesGeometry(geo), edge);
-                lines.position.copy(m.position);
-                lines.rotation.copy(m.rotation);
-                this.terrainGroup.add(lines);
-            }
+            const m = new THREE.Mesh(terrainGeometry(f), mat);
+            m.castShadow = true;
+            m.receiveShadow = true;
+            this.terrainGroup.add(m);
+            this.terrainGroup.add(new THREE.LineSegments(new THREE.EdgesGeometry(m.geometry, 20), edge));
         }
     }
 
@@ -349,6 +345,22 @@ export class Viewer {
     }
 }
 
+function softwareRenderer()
+{
+    try {
+        const c = document.createElement('canvas');
+        const gl = c.getContext('webgl2') || c.getContext('webgl');
+        if (!gl) return false;
+        const info = gl.getExtension('WEBGL_debug_renderer_info');
+        const name = info ? gl.getParameter(info.UNMASKED_RENDERER_WEBGL) : gl.getParameter(gl.RENDERER);
+        const lose = gl.getExtension('WEBGL_lose_context');
+        if (lose) lose.loseContext();
+        return /swiftshader|llvmpipe|softpipe|software/i.test(String(name));
+    } catch {
+        return false;
+    }
+}
+
 function placeMarker(mesh, p, lift)
 {
     if (!p || !p.every(Number.isFinite)) {
@@ -385,22 +397,31 @@ function makeArrow()
     return g;
 }
 
-// Boxes making up one terrain feature (terrain.js form): [{x, z, heading, sx, sz, h}],
-// each standing on the floor.
-function terrainBlocks(f)
+// World-space geometry of one terrain feature (terrain.js form). A staircase is its side
+// profile (treads and risers down to the floor) extruded across the flight's width.
+function terrainGeometry(f)
 {
-    const out = [];
+    let geo;
     if (f.kind === 'box') {
-        out.push({ x: f.x, z: f.z, heading: f.heading || 0, sx: f.sx, sz: f.sz, h: f.height });
-        return out;
+        geo = new THREE.BoxGeometry(f.sx, f.height, f.sz);
+        geo.translate(0, f.height / 2, 0);
+        geo.rotateY(f.heading || 0);
+    } else {
+        const steps = stairSteps(f).filter((st) => st.to > st.from).sort((a, b) => a.from - b.from);
+        const shape = new THREE.Shape();
+        shape.moveTo(steps[0].from, 0);
+        for (const st of steps) {
+            shape.lineTo(st.from, st.h);
+            shape.lineTo(st.to, st.h);
+        }
+        shape.lineTo(steps[steps.length - 1].to, 0);
+        shape.closePath();
+        // Shape x = along the flight, y = up; extruded along z = across it.
+        geo = new THREE.ExtrudeGeometry(shape, { depth: f.width, bevelEnabled: false });
+        geo.translate(0, 0, -f.width / 2);
+        // Local +x must point along the heading (sin h, cos h): a turn of h - pi/2 about +Y.
+        geo.rotateY((f.heading || 0) - Math.PI / 2);
     }
-    if (f.kind !== 'stairs') return out;
-    const s = Math.sin(f.heading || 0);
-    const c = Math.cos(f.heading || 0);
-    const at = (along, depth, h) => out.push({
-        x: f.x + s * (along + depth / 2), z: f.z + c * (along + depth / 2), heading: f.heading || 0,
-        sx: f.width, sz: depth, h,
-    });
-    for (const st of stairSteps(f)) at(st.from, st.to - st.from, st.h);
-    return out.filter((b) => b.h > 1e-4 && b.sz > 1e-4);
+    geo.translate(f.x, 0, f.z);
+    return geo;
 }

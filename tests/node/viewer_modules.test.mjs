@@ -238,6 +238,34 @@ test('playout: 36 FPS with jitter rendered at 60 Hz is monotonic, exact on linea
     assert.ok(held / n < 0.02, `held ${held} of ${n}`);
 });
 
+for (const [jump, maxHoldMs] of [[400, 1200], [120, 800]]) {
+    test(`playout: a sudden ${jump} ms delay holds the picture briefly instead of running backwards`, () => {
+        const model = poseModelFromHello({ joints: [{ name: 'r', parent: -1, offset: [0, 0, 0] }],
+                                           dofs: [{ i: 0, joint: 'r', kind: 'tx' }] });
+        const dt = 1 / 36;
+        const p = new Playout(model, dt);
+        const out = new Float32Array(1);
+        let k = 0;
+        let prev = -Infinity;
+        let held = 0;
+        for (let now = 0; now < 8000; now += 1000 / 60) {
+            for (;;) {
+                const at = k * dt * 1000 + 30 + (k >= 150 ? jump : 0);
+                if (at > now) break;
+                p.push(k, k * dt, [k * dt], at);
+                k++;
+            }
+            const r = p.sample(now, out);
+            if (!r) continue;
+            assert.ok(r.t >= prev, `backwards at ${now} ms`);
+            prev = r.t;
+            if (r.held) held++;
+        }
+        assert.ok(held * (1000 / 60) < maxHoldMs, `held ${held} display frames`);
+        assert.ok(prev > 8 - jump / 1000 - 0.15, `caught up with the delayed stream (${prev})`);
+    });
+}
+
 test('recorder gap filling interpolates missing seqs and cuts at long gaps', () => {
     const model = poseModelFromHello({ joints: [{ name: 'r', parent: -1, offset: [0, 0, 0] }],
                                        dofs: [{ i: 0, joint: 'r', kind: 'tx' }] });
