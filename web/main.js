@@ -37,17 +37,20 @@ let lastBvh = null;
 let serverState = null;
 
 // Terrain: the server does not echo features, so the page draws what it sent once the
-// server confirms it (the first frame with the terrain flag); an error naming the message's
-// seq rejects it. `terrain.features` is the confirmed terrain; `layout` is the panel choice
-// and where it was placed (kept when only the step sizes change).
+// server has applied it: the first frame with the terrain flag, or, since that frame may be
+// one the server dropped (latest frame wins), any frame a second after the message with no
+// error for it (errors come back as soon as a message is read). An error naming the message's
+// seq rejects it. `terrain.features` is the applied terrain; `layout` is the panel choice and
+// where it was placed (kept when only the step sizes change).
 const terrain = { features: [], name: 'flat', pending: [], layout: null };
+const CONFIRM_FRAMES = 36;
 
 function sendTerrain(name, op, features)
 {
     const seq = conn.nextSeq();
     if (!conn.send(encodeTerrain(seq, op, features))) return false;
     const after = op === 'clear' ? [] : op === 'add' ? [...terrain.features, ...features] : features;
-    terrain.pending.push({ seq, name, features: after });
+    terrain.pending.push({ seq, name, features: after, afterFrame: latest.seq });
     return true;
 }
 
@@ -169,11 +172,13 @@ conn.addEventListener('frame', (e) => {
         console.error(`frame has ${frame.ndof} DOFs, hello said ${model.ndof}`);
         return;
     }
-    if (frame.flags & FLAG_TERRAIN && terrain.pending.length) {
+    while (terrain.pending.length &&
+           ((frame.flags & FLAG_TERRAIN) || frame.seq > terrain.pending[0].afterFrame + CONFIRM_FRAMES)) {
         const p = terrain.pending.shift();
         terrain.features = p.features;
         terrain.name = p.name;
         viewer.setTerrain(terrain.features);
+        if (frame.flags & FLAG_TERRAIN) break;
     }
     playout.push(frame.seq, frame.t, frame.q, arrivalMs);
     recorder.push(frame.seq, frame.q);

@@ -1,0 +1,82 @@
+#!/usr/bin/env node
+// Refreshes docs/viewer.png, the README's picture of the viewer: starts `stride serve` on a
+// free 127.0.0.1 port, opens the page in headless Chromium (full quality: shadows and
+// antialiasing even on a software rasteriser), turns the character, puts stairs in front of
+// it and takes the picture while it climbs.
+//
+//   node tools/viewer-screenshot.mjs [--bin build/release/stride] [--model FILE] [--out docs/viewer.png]
+//
+// Needs web/vendor (tools/vendor-three.sh), Debian chromium and the npm dev dependencies.
+import { spawn } from 'node:child_process';
+import fs from 'node:fs';
+import net from 'node:net';
+import os from 'node:os';
+import path from 'node:path';
+import { fileURLToPath } from 'node:url';
+
+import { chromium } from 'playwright-core';
+
+const root = path.resolve(path.dirname(fileURLToPath(import.meta.url)), '..');
+const arg = (name, def) => {
+    const i = process.argv.indexOf(name);
+    return i > 0 ? process.argv[i + 1] : def;
+};
+const bin = arg('--bin', path.join(root, 'build/release/stride'));
+const model = arg('--model', null);
+const out = arg('--out', path.join(root, 'docs/viewer.png'));
+
+const port = await new Promise((resolve) => {
+    const s = net.createServer().listen(0, '127.0.0.1', () => {
+        const p = s.address().port;
+        s.close(() => resolve(p));
+    });
+});
+const args = ['serve', '--host', '127.0.0.1', '--port', String(port), '--web', path.join(root, 'web')];
+if (model) args.push('--model', model);
+const server = spawn(bin, args, { stdio: 'inherit' });
+const sleep = (ms) => new Promise((r) => setTimeout(r, ms));
+const userDir = fs.mkdtempSync(path.join(os.tmpdir(), 'stride-shot-'));
+let ctx = null;
+try {
+    for (let i = 0; ; i++) {
+        try {
+            if ((await fetch(`http://127.0.0.1:${port}/readyz`)).ok) break;
+        } catch {
+            if (i > 100) throw new Error('stride serve did not start');
+        }
+        await sleep(100);
+    }
+    ctx = await chromium.launchPersistentContext(userDir, {
+        executablePath: process.env.STRIDE_CHROMIUM || '/usr/bin/chromium',
+        headless: true,
+        args: ['--headless=new', '--no-sandbox', '--disable-gpu', '--disable-quic', '--no-first-run',
+               '--disable-background-networking', '--disable-component-update', '--disable-sync'],
+        viewport: { width: 1280, height: 720 },
+    });
+    const page = ctx.pages()[0] || (await ctx.newPage());
+    await page.goto(`http://127.0.0.1:${port}/?quality=high`);
+    await page.waitForFunction(() => window.__stride.frames > 60, null, { timeout: 30000 });
+    // Turn a little to the left so the flight is seen from three quarters.
+    await page.keyboard.down('KeyA');
+    await page.keyboard.down('KeyW');
+    await sleep(400);
+    await page.keyboard.up('KeyA');
+    await page.keyboard.up('KeyW');
+    await sleep(2500);
+    await page.click('button[data-terrain="stairs_up"]');
+    await page.waitForFunction(() => window.__stride.terrainFeatures.length === 1, null, { timeout: 10000 })
+        .catch(async (e) => { console.error(JSON.stringify(await page.evaluate(() => window.__stride))); throw e; });
+    // The flight is placed along the walking direction: keep walking and it climbs.
+    const y0 = (await page.evaluate(() => window.__stride.root))[1];
+    await page.waitForFunction((y) => window.__stride.root[1] > y + 3.5 * 0.17, y0, { timeout: 40000 })
+        .catch(async (e) => { console.error(JSON.stringify(await page.evaluate(() => window.__stride))); throw e; });
+    await page.mouse.move(1279, 719);
+    await sleep(300);
+    fs.mkdirSync(path.dirname(out), { recursive: true });
+    await page.screenshot({ path: out });
+    console.log(`wrote ${path.relative(process.cwd(), out)}`);
+} finally {
+    if (ctx) await ctx.close();
+    fs.rmSync(userDir, { recursive: true, force: true });
+    server.kill('SIGTERM');
+}
