@@ -5,7 +5,7 @@
 import { Timer } from 'three';
 
 import { writeBvh } from './bvh.js';
-import { FLAG_TERRAIN, encodeControl, encodeReset, encodeSubscribe, encodeTerrain } from './codec.js';
+import { FLAG_RESET, FLAG_TERRAIN, encodeControl, encodeReset, encodeSubscribe, encodeTerrain } from './codec.js';
 import { Hud } from './hud.js';
 import { Connection } from './net.js';
 import { Panel } from './panel.js';
@@ -179,6 +179,11 @@ conn.addEventListener('frame', (e) => {
         terrain.name = p.name;
         viewer.setTerrain(terrain.features);
         if (frame.flags & FLAG_TERRAIN) break;
+    }
+    if (frame.flags & FLAG_RESET) {
+        // The character jumped back to the origin: no interpolation, no recording across it.
+        playout.clear();
+        recorder.cut();
     }
     playout.push(frame.seq, frame.t, frame.q, arrivalMs);
     recorder.push(frame.seq, frame.q);

@@ -33,6 +33,13 @@ export class Recorder {
         }
     }
 
+    // A discontinuity (reset): what follows starts a new clip.
+    cut()
+    {
+        this.rolling.length = 0;
+        if (this.take) this.take.length = 0;
+    }
+
     get recording()
     {
         return this.take !== null;

@@ -7,7 +7,8 @@
 // server and checks the page reconnects with a visible notice, and asserts that the page
 // logged no console errors. Artifacts (screenshot, BVH, server log) go to build/artifacts/.
 //
-// Env: STRIDE_BIN (the stride executable), STRIDE_ROOT (the source tree), both set by ctest.
+// Env: STRIDE_BIN (the stride executable), STRIDE_ROOT (the source tree), both set by ctest;
+// STRIDE_MODEL (optional): a model file passed to `stride serve --model`.
 import assert from 'node:assert/strict';
 import { spawn } from 'node:child_process';
 import fs from 'node:fs';
@@ -69,7 +70,11 @@ async function waitHttp(url, ms)
 
 async function startServer()
 {
-    server = spawn(BIN, ['serve', '--host', '127.0.0.1', '--port', String(port), '--web', WEB],
+    // STRIDE_MODEL: a trained model for the full controller; without it the server runs its
+    // model-free mode (see `stride serve --help`).
+    const args = ['serve', '--host', '127.0.0.1', '--port', String(port), '--web', WEB];
+    if (process.env.STRIDE_MODEL) args.push('--model', process.env.STRIDE_MODEL);
+    server = spawn(BIN, args,
                    { stdio: ['ignore', 'pipe', 'pipe'], env: { ...process.env, OPENBLAS_NUM_THREADS: '1' } });
     server.stdout.pipe(serverLog, { end: false });
     server.stderr.pipe(serverLog, { end: false });
@@ -296,6 +301,19 @@ test('Download BVH: the last seconds as a BVH that BVHLoader parses to the same 
     const q = new Quaternion().fromArray(clip.tracks.find((t) => t.name === 'torso.quaternion').values, k * 4);
     const fwd = new Vector3(0, 0, 1).applyQuaternion(q);
     assert.ok(Math.abs(wrap(Math.atan2(fwd.x, fwd.z) - info.lastHeading)) < 1e-3, 'root heading survives');
+});
+
+test('Reset character: back at the origin, terrain kept', async () => {
+    const a = await stride();
+    assert.ok(Math.hypot(a.root[0], a.root[2]) > 1.5, 'the character has walked away from the origin');
+    await page.click('#reset');
+    const b = await until('the character back at the origin', async () => {
+        const v = await stride();
+        return Math.hypot(v.root[0], v.root[2]) < 0.8 ? v : null;
+    }, 5000);
+    assert.equal(b.session, a.session);
+    assert.equal(b.terrainFeatures.length, 1);
+    assert.equal(b.serverErrors, 0);
 });
 
 test('server restart: a visible notice, automatic reconnect, a new session streaming', async () => {
