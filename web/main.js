@@ -32,7 +32,7 @@ let pose = null;
 let serverErrors = 0;
 let clientErrors = 0;
 const latest = { seq: -1, t: NaN, heading: NaN, root: [NaN, NaN, NaN] };
-const render = { ticks: 0, held: 0, backwards: 0, t: NaN, lag: NaN, fps: 0 };
+const render = { ticks: 0, held: 0, backwards: 0, jumps: 0, t: NaN, lag: NaN, fps: 0, wallMs: 0 };
 let lastBvh = null;
 let serverState = null;
 
@@ -227,6 +227,9 @@ function animate(ts)
         const r = playout.sample(now, pose);
         if (r) {
             if (r.t < render.t) render.backwards++;
+            // A visible skip: the picture ran more than 0.1 s ahead of the wall clock.
+            if (render.ticks && r.t - render.t > (now - render.wallMs) / 1000 + 0.1) render.jumps++;
+            render.wallMs = now;
             if (r.held) render.held++;
             render.ticks++;
             render.t = r.t;

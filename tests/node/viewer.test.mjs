@@ -238,17 +238,19 @@ test('stairs up: the terrain is confirmed, drawn, and the root rises', async () 
     await page.screenshot({ path: path.join(ART, 'viewer.png') });
 });
 
-test('rendering interpolates: rendered time advances with the wall clock, never backwards', async () => {
+test('rendering interpolates: rendered time follows the wall clock, no skips, never backwards', async () => {
     const a = await stride();
     const t0 = Date.now();
-    await page.waitForTimeout(2000);
+    await page.waitForTimeout(3000);
     const b = await stride();
     const wall = (Date.now() - t0) / 1000;
     const ticks = b.render.ticks - a.render.ticks;
-    assert.ok(ticks > 3, `render ticks in 2 s: ${ticks}`);
+    assert.ok(ticks > 5, `render ticks in 3 s: ${ticks}`);
     assert.equal(b.render.backwards, 0, 'rendered session time never goes backwards');
+    assert.ok(b.render.jumps - a.render.jumps <= 1, `skips of more than 0.1 s: ${b.render.jumps - a.render.jumps}`);
+    // Catching up after a network or machine stall runs the clock a little fast, smoothly.
     const rate = (b.render.t - a.render.t) / wall;
-    assert.ok(rate > 0.7 && rate < 1.3, `rendered time runs at ${rate.toFixed(2)}x real time`);
+    assert.ok(rate > 0.6 && rate < 1.6, `rendered time runs at ${rate.toFixed(2)}x real time`);
     assert.ok(b.render.lag < 0.3, `render lag ${b.render.lag}`);
     const held = (b.render.held - a.render.held) / ticks;
     assert.ok(held < 0.35, `held (no newer frame) on ${(held * 100).toFixed(0)}% of display frames`);
