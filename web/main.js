@@ -147,6 +147,7 @@ conn.addEventListener('hello', (e) => {
     serverState = null;
     steering.clear();
     latest.seq = -1;
+    render.t = NaN; // a new session clock starts at 0
     latest.root = [NaN, NaN, NaN];
     latest.heading = NaN;
     conn.send(encodeSubscribe(conn.nextSeq(), { stateHz: STATE_HZ }));
