@@ -1,8 +1,8 @@
 #!/usr/bin/env node
 // Refreshes docs/viewer.png, the README's picture of the viewer: starts `stride serve` on a
 // free 127.0.0.1 port, opens the page in headless Chromium (full quality: shadows and
-// antialiasing even on a software rasteriser), turns the character, puts stairs in front of
-// it and takes the picture while it climbs.
+// antialiasing even on a software rasteriser), orbits the camera a little, puts stairs in
+// front of the character and takes the picture while it climbs.
 //
 //   node tools/viewer-screenshot.mjs [--bin build/release/stride] [--model FILE] [--out docs/viewer.png]
 //
@@ -54,21 +54,21 @@ try {
         viewport: { width: 1280, height: 720 },
     });
     const page = ctx.pages()[0] || (await ctx.newPage());
+    // Warm up (shader compilation), then a fresh session for the picture.
     await page.goto(`http://127.0.0.1:${port}/?quality=high`);
     await page.waitForFunction(() => window.__stride.frames > 60, null, { timeout: 30000 });
-    // Turn a little to the left so the flight is seen from three quarters.
-    await page.keyboard.down('KeyA');
-    await page.keyboard.down('KeyW');
-    await sleep(400);
-    await page.keyboard.up('KeyA');
-    await page.keyboard.up('KeyW');
-    await sleep(2500);
+    await page.reload();
+    await page.waitForFunction(() => window.__stride.frames > 60, null, { timeout: 30000 });
+    // Orbit the camera to a three-quarter view from behind the character's right.
+    await page.mouse.move(700, 500);
+    await page.mouse.down();
+    await page.mouse.move(610, 470, { steps: 8 });
+    await page.mouse.up();
     await page.click('button[data-terrain="stairs_up"]');
-    await page.waitForFunction(() => window.__stride.terrainFeatures.length === 1, null, { timeout: 10000 })
-        .catch(async (e) => { console.error(JSON.stringify(await page.evaluate(() => window.__stride))); throw e; });
+    await page.waitForFunction(() => window.__stride.terrainFeatures.length === 1, null, { timeout: 10000 });
     // The flight is placed along the walking direction: keep walking and it climbs.
     const y0 = (await page.evaluate(() => window.__stride.root))[1];
-    await page.waitForFunction((y) => window.__stride.root[1] > y + 3.5 * 0.17, y0, { timeout: 40000 })
+    await page.waitForFunction((y) => window.__stride.root[1] > y + 2.5 * 0.17, y0, { timeout: 40000 })
         .catch(async (e) => { console.error(JSON.stringify(await page.evaluate(() => window.__stride))); throw e; });
     await page.mouse.move(1279, 719);
     await sleep(300);

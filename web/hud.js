@@ -25,7 +25,7 @@ export class Hud {
         e.fps.textContent = s.state === 'live' ? String(s.fps) : '-';
         e.rtt.textContent = Number.isFinite(s.rttMs) ? `${s.rttMs.toFixed(1)} ms` : '-';
         e.dropped.textContent = s.serverDropped ? `${s.dropped} (server ${s.serverDropped})` : String(s.dropped);
-        e.heading.textContent = Number.isFinite(s.heading) ? `${((s.heading * 180) / Math.PI).toFixed(0)}°` : '-';
+        e.heading.textContent = Number.isFinite(s.heading) ? `${Math.round((s.heading * 180) / Math.PI) + 0}°` : '-';
         e.terrain.textContent = s.terrain || '-';
         if (this.noticeUntil && performance.now() > this.noticeUntil) {
             this.noticeUntil = 0;

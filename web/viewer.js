@@ -252,11 +252,18 @@ export class Viewer {
         return terrainHeight(this.terrainFeatures, x, z);
     }
 
-    // Footstep markers: [x, y, z] world points or null.
+    // Footstep markers: [x, y, z] world points or null (drawn on the surface when the point
+    // is below it).
     setFootsteps(current, next)
     {
-        placeMarker(this.footCurrent, current, 0.006);
-        placeMarker(this.footNext, next, 0.008);
+        placeMarker(this.footCurrent, this.onSurface(current), 0.006);
+        placeMarker(this.footNext, this.onSurface(next), 0.008);
+    }
+
+    onSurface(p)
+    {
+        if (!p || !p.every(Number.isFinite)) return null;
+        return [p[0], Math.max(p[1], this.groundHeight(p[0], p[2])), p[2]];
     }
 
     // Desired direction [dx, dz] (any length) drawn at the character, or null to hide.
@@ -267,8 +274,13 @@ export class Viewer {
             return;
         }
         const p = this.rootWorld;
+        const n = Math.hypot(dir[0], dir[1]);
+        // Lay it on the highest surface under its length, so stairs ahead do not hide it.
+        let y = 0;
+        for (let d = 0; d <= ARROW_LENGTH; d += 0.1)
+            y = Math.max(y, this.groundHeight(p.x + (dir[0] / n) * d, p.z + (dir[1] / n) * d));
         this.arrow.visible = true;
-        this.arrow.position.set(p.x, this.groundHeight(p.x, p.z) + 0.012, p.z);
+        this.arrow.position.set(p.x, y + 0.012, p.z);
         this.arrow.rotation.y = Math.atan2(dir[0], dir[1]);
     }
 
@@ -361,6 +373,8 @@ function softwareRenderer()
     }
 }
 
+const ARROW_LENGTH = 1.15;
+
 function placeMarker(mesh, p, lift)
 {
     if (!p || !p.every(Number.isFinite)) {
@@ -378,8 +392,8 @@ function makeArrow()
     const w = 0.035;
     const hw = 0.13;
     const start = 0.25;
-    const neck = 0.85;
-    const tip = 1.15;
+    const tip = ARROW_LENGTH;
+    const neck = tip - 0.3;
     s.moveTo(-w, start);
     s.lineTo(w, start);
     s.lineTo(w, neck);
