@@ -1,10 +1,10 @@
 #!/usr/bin/env node
 // Refreshes docs/viewer.png, the README's picture of the viewer: starts `stride serve` on a
-// free 127.0.0.1 port, opens the page in headless Chromium (full quality: shadows and
-// antialiasing even on a software rasteriser), orbits the camera a little, puts stairs in
-// front of the character and takes the picture while it climbs.
+// free 127.0.0.1 port, opens the page in headless Chromium, orbits the camera a little, puts
+// stairs in front of the character and takes the picture while it climbs.
 //
-//   node tools/viewer-screenshot.mjs [--bin build/release/stride] [--model FILE] [--out docs/viewer.png]
+//   node tools/viewer-screenshot.mjs [--bin build/release/stride] [--model FILE]
+//                                    [--out docs/viewer.png] [--high]
 //
 // Needs web/vendor (tools/vendor-three.sh), Debian chromium and the npm dev dependencies.
 import { spawn } from 'node:child_process';
@@ -24,6 +24,9 @@ const arg = (name, def) => {
 const bin = arg('--bin', path.join(root, 'build/release/stride'));
 const model = arg('--model', null);
 const out = arg('--out', path.join(root, 'docs/viewer.png'));
+// Shadows and antialiasing even on a software rasteriser: prettier, but a loaded machine then
+// renders too slowly to keep up with the stream.
+const quality = process.argv.includes('--high') ? '?quality=high' : '';
 
 const port = await new Promise((resolve) => {
     const s = net.createServer().listen(0, '127.0.0.1', () => {
@@ -55,7 +58,7 @@ try {
     });
     const page = ctx.pages()[0] || (await ctx.newPage());
     // Warm up (shader compilation), then a fresh session for the picture.
-    await page.goto(`http://127.0.0.1:${port}/?quality=high`);
+    await page.goto(`http://127.0.0.1:${port}/${quality}`);
     await page.waitForFunction(() => window.__stride.frames > 60, null, { timeout: 30000 });
     await page.reload();
     await page.waitForFunction(() => window.__stride.frames > 60, null, { timeout: 30000 });
@@ -68,10 +71,12 @@ try {
     await page.waitForFunction(() => window.__stride.terrainFeatures.length === 1, null, { timeout: 10000 });
     // The flight is placed along the walking direction: keep walking and it climbs.
     const y0 = (await page.evaluate(() => window.__stride.root))[1];
-    await page.waitForFunction((y) => window.__stride.root[1] > y + 2.5 * 0.17, y0, { timeout: 40000 })
-        .catch(async (e) => { console.error(JSON.stringify(await page.evaluate(() => window.__stride))); throw e; });
+    for (let i = 0; ; i++) {
+        if ((await page.evaluate(() => window.__stride.root))[1] > y0 + 2 * 0.17) break;
+        if (i > 400) throw new Error(`the character did not climb: ${JSON.stringify(await page.evaluate(() => window.__stride))}`);
+        await sleep(100);
+    }
     await page.mouse.move(1279, 719);
-    await sleep(300);
     fs.mkdirSync(path.dirname(out), { recursive: true });
     await page.screenshot({ path: out });
     console.log(`wrote ${path.relative(process.cwd(), out)}`);

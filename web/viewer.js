@@ -275,13 +275,16 @@ export class Viewer {
         }
         const p = this.rootWorld;
         const n = Math.hypot(dir[0], dir[1]);
-        // Lay it on the highest surface under its length, so stairs ahead do not hide it.
-        let y = 0;
-        for (let d = 0; d <= ARROW_LENGTH; d += 0.1)
-            y = Math.max(y, this.groundHeight(p.x + (dir[0] / n) * d, p.z + (dir[1] / n) * d));
+        // Lay it along the surface: a straight line from the height at its tail to the height
+        // at its tip (stairs make it a ramp), raised until no step pokes through it.
+        const h = (d) => this.groundHeight(p.x + (dir[0] / n) * d, p.z + (dir[1] / n) * d);
+        const slope = (h(ARROW_LENGTH) - h(ARROW_START)) / (ARROW_LENGTH - ARROW_START);
+        let base = h(ARROW_START) - slope * ARROW_START;
+        for (let d = ARROW_START; d <= ARROW_LENGTH + 1e-9; d += 0.05) base = Math.max(base, h(d) - slope * d);
         this.arrow.visible = true;
-        this.arrow.position.set(p.x, y + 0.012, p.z);
+        this.arrow.position.set(p.x, base + 0.012, p.z);
         this.arrow.rotation.y = Math.atan2(dir[0], dir[1]);
+        this.arrow.children[0].rotation.x = -Math.atan(slope);
     }
 
     setTarget(point)
@@ -373,6 +376,7 @@ function softwareRenderer()
     }
 }
 
+const ARROW_START = 0.25;
 const ARROW_LENGTH = 1.15;
 
 function placeMarker(mesh, p, lift)
@@ -391,7 +395,7 @@ function makeArrow()
     const s = new THREE.Shape();
     const w = 0.035;
     const hw = 0.13;
-    const start = 0.25;
+    const start = ARROW_START;
     const tip = ARROW_LENGTH;
     const neck = tip - 0.3;
     s.moveTo(-w, start);
