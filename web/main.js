@@ -31,6 +31,7 @@ let recorder = null;
 let pose = null;
 let serverErrors = 0;
 let clientErrors = 0;
+let badFrames = 0;
 const latest = { seq: -1, t: NaN, heading: NaN, root: [NaN, NaN, NaN] };
 const render = { ticks: 0, held: 0, backwards: 0, jumps: 0, t: NaN, lag: NaN, fps: 0, wallMs: 0 };
 let lastBvh = null;
@@ -181,6 +182,11 @@ conn.addEventListener('frame', (e) => {
         viewer.setTerrain(terrain.features);
         if (frame.flags & FLAG_TERRAIN) break;
     }
+    if (!frame.q.every(Number.isFinite)) {
+        // A server bug: skip the frame rather than lose the figure, and say so once.
+        if (badFrames++ === 0) console.error(`frame ${frame.seq} has non-finite DOF values`);
+        return;
+    }
     if (frame.flags & FLAG_RESET) {
         // The character jumped back to the origin: no interpolation, no recording across it.
         playout.clear();
@@ -284,6 +290,7 @@ const getters = {
     render: () => ({ ...render }),
     serverErrors: () => serverErrors,
     clientErrors: () => clientErrors,
+    badFrames: () => badFrames,
     lastBvh: () => (lastBvh ? JSON.parse(JSON.stringify(lastBvh)) : null),
     ndof: () => (model ? model.ndof : 0),
     joints: () => (model ? model.joints.map((j) => j.name) : []),
