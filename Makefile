@@ -18,6 +18,7 @@ setup:
 build: setup
 	@cmake -S . -B $(BUILD) -DCMAKE_BUILD_TYPE=Release >/dev/null
 	@cmake --build $(BUILD) -j $(JOBS)
+	@tools/vendor-three.sh
 
 $(MODEL):
 	@$(BUILD)/stride train --out $(MODEL)
@@ -32,6 +33,7 @@ test:
 	@tools/setup.sh --test
 	@cmake -S . -B $(TBUILD) -DCMAKE_BUILD_TYPE=RelWithDebInfo -DSTRIDE_WERROR=ON >/dev/null
 	@cmake --build $(TBUILD) -j $(JOBS)
+	@tools/vendor-three.sh
 	@cd $(TBUILD) && ctest --output-on-failure -j $(JOBS)
 
 # The unit and integration tests under AddressSanitizer + UndefinedBehaviorSanitizer (with
@@ -42,6 +44,7 @@ asan:
 	@tools/setup.sh --test
 	@cmake -S . -B $(ABUILD) -DCMAKE_BUILD_TYPE=Debug -DSTRIDE_SANITIZE=address,undefined >/dev/null
 	@cmake --build $(ABUILD) -j $(JOBS)
+	@tools/vendor-three.sh
 	@cd $(ABUILD) && STRIDE_SANITIZED=1 ASAN_OPTIONS=detect_leaks=1:abort_on_error=1 \
 	  UBSAN_OPTIONS=print_stacktrace=1:halt_on_error=1 \
 	  ctest --output-on-failure -j $(JOBS) -L 'unit|integration' -E '^sh\.fuzz$$'

@@ -24,8 +24,9 @@
 struct srv_server;
 
 enum {
-    SRV_OUTQ = 32,     /* queued text messages (hello, error, pong, bye) */
-    SRV_UNACKED = 128, /* frames sent and not yet acked, remembered for the lag bound */
+    SRV_OUTQ = 32,       /* queued text messages (hello, error, pong, bye) */
+    SRV_UNACKED = 128,   /* frames sent and not yet acked, remembered for the lag bound */
+    SRV_FRAME_SLOTS = 3, /* unsent frames held per session (two periods of jitter) */
 };
 
 typedef struct srv_outmsg {
@@ -68,10 +69,11 @@ typedef struct srv_session {
     size_t rx_len, rx_cap, rx_total;
     int rx_active, rx_binary, rx_over;
     srv_bucket bucket;
-    uint64_t rl_since_ns, rl_last_error_ns; /* rate-limit streak, last rate_limited error */
-    uint64_t rl_last_drop_ns;               /* last message dropped by the rate limit */
-    uint64_t last_msg_ns;                   /* last valid message (idle timeout) */
-    terrain terr;                           /* what the client has set, for terrain "add" */
+    uint64_t rl_win_start_ns, rl_last_error_ns; /* rate-limit window; last rate_limited error */
+    int rl_win_drops, rl_bad_windows;
+    uint64_t last_msg_ns; /* last valid message (idle timeout) */
+    uint64_t validity_ns; /* last lws_validity_confirmed() */
+    terrain terr;         /* what the client has set, for terrain "add" */
     struct {
         uint32_t seq;
         uint64_t ns;
@@ -86,10 +88,17 @@ typedef struct srv_session {
     pthread_mutex_t m;
     int closed; /* the connection is gone; the worker releases the session */
     srv_inputs in;
-    unsigned char frame[PROTO_FRAME_JSON_MAX]; /* newest unsent frame, encoded */
-    size_t frame_len;
-    int frame_new, frame_binary;
-    uint32_t frame_seq;
+    /* Unsent frames, encoded: at most SRV_FRAME_SLOTS, fq[fq_head] the oldest. When full, a
+     * new frame replaces the newest unsent one (latest wins): the client always gets the
+     * newest pose, and the slots absorb two periods of scheduling jitter on a busy host. */
+    struct srv_frame_slot {
+        unsigned char buf[PROTO_FRAME_JSON_MAX];
+        size_t len;
+        int binary;
+        uint32_t seq;
+        uint64_t made_ns; /* when the worker published it */
+    } fq[SRV_FRAME_SLOTS];
+    int fq_head, fq_len;
     char state[PROTO_STATE_MAX];
     size_t state_len;
     int state_new;

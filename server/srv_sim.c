@@ -1,8 +1,12 @@
 /* srv_sim.c - simulation worker threads (see srv_sim.h).
  *
- * Timing: each session has its own grid due_n = t0 + n * 1e9 / fps, anchored at its connect
- * time, so sessions are naturally staggered and never drift. A worker sleeps on a condition
- * variable (CLOCK_MONOTONIC) until the earliest due time, then steps every session due within
+ * Timing: each session has its own grid due_n = g0 + n * 1e9 / fps and never drifts. g0 is the
+ * connect time rounded up to one of SIM_PHASES phase slots per frame period (shared by the
+ * whole server), so sessions are spread over the period in a few groups rather than one per
+ * connect instant: a worker wakes once per group, and so does the service thread, whose every
+ * wake-up costs a poll() over all sockets. (With per-session phases, 200 sessions cost the
+ * service thread 3x the CPU, measured.) A worker sleeps on a condition variable
+ * (CLOCK_MONOTONIC) until the earliest due time and steps every session due within
  * SIM_SLACK_NS. A session more than one period behind skips the missed steps (counted as
  * overruns) instead of bursting to catch up, which would only deepen an overload.
  */
@@ -14,6 +18,7 @@
 #include <pthread.h>
 #include <signal.h>
 #include <stdatomic.h>
+#include <stdio.h>
 #include <stdlib.h>
 #include <string.h>
 #include <time.h>
@@ -22,7 +27,9 @@
 #include "srv_server.h"
 
 enum {
-    SIM_SLACK_NS = 300000,       /* step sessions due within 0.3 ms together */
+    SIM_PHASES = 4,              /* phase groups per frame period */
+    SIM_SLACK_NS = 1000000,      /* sessions due within 1 ms are stepped together */
+    SIM_FLUSH_NS = 1000000,      /* longest a published frame waits for its outbox event */
     SIM_IDLE_WAIT_NS = 200000000 /* heartbeat period when nothing is due */
 };
 
@@ -48,10 +55,10 @@ struct srv_sim {
     srv_server *srv;
     srv_worker *w;
     int n;
-    pthread_mutex_t om; /* outbox */
+    pthread_mutex_t om;      /* outbox */
+    atomic_int wake_pending; /* a lws_cancel_service() is in flight: do not send another */
     srv_event *out, *spare;
     size_t nout, capout, capspare;
-    int detached; /* under om: the lws context is going away, wake it no more */
 };
 
 /* ---- min-heap by due_ns ---------------------------------------------------------------- */
@@ -163,24 +170,15 @@ static void flush_events(srv_worker *w)
         memcpy(sim->out + sim->nout, w->local, n * sizeof *w->local);
     }
     sim->nout += n;
-    /* Under om, so that srv_sim_detach() returning means no worker touches the context. */
-    if (!sim->detached)
-        lws_cancel_service(sim->srv->ctx);
     pthread_mutex_unlock(&sim->om);
     w->nlocal = 0;
-}
-
-void srv_sim_detach(srv_sim *sim)
-{
-    if (!sim)
-        return;
-    pthread_mutex_lock(&sim->om);
-    sim->detached = 1;
-    pthread_mutex_unlock(&sim->om);
+    if (!atomic_exchange(&sim->wake_pending, 1))
+        lws_cancel_service(sim->srv->ctx);
 }
 
 size_t srv_sim_drain(srv_sim *sim, const srv_event **events)
 {
+    atomic_store(&sim->wake_pending, 0); /* before the swap: later events wake us again */
     pthread_mutex_lock(&sim->om);
     /* Swap buffers: the caller reads the old one while workers append to the other. */
     srv_event *full = sim->out;
@@ -200,6 +198,16 @@ size_t srv_sim_drain(srv_sim *sim, const srv_event **events)
 static uint64_t due_of(const srv_session *s, uint64_t n, double fps)
 {
     return s->grid_ns + (uint64_t)llround((double)n * 1e9 / fps);
+}
+
+/* The first phase-slot boundary at or after t (slots of period / SIM_PHASES from origin). */
+static uint64_t phase_slot(uint64_t origin, uint64_t t, double fps)
+{
+    double slot = 1e9 / fps / SIM_PHASES;
+    if (t <= origin)
+        return origin;
+    double k = ceil((double)(t - origin) / slot);
+    return origin + (uint64_t)llround(k * slot);
 }
 
 /* Whether frame n is sent at rate_hz out of fps: when floor(n * rate / fps) advances. */
@@ -307,24 +315,29 @@ static int step_session(srv_worker *w, srv_session *s, uint64_t now)
         notify = 1;
     }
     if (send) {
-        if (s->frame_new) {
-            /* The previous frame never left: latest wins, the old one is dropped. */
+        struct srv_frame_slot *slot;
+        if (s->fq_len == SRV_FRAME_SLOTS) {
+            /* Both slots unsent: latest wins, the newest unsent frame is replaced. */
+            slot = &s->fq[(s->fq_head + s->fq_len - 1) % SRV_FRAME_SLOTS];
             s->frames_dropped++;
             atomic_fetch_add_explicit(&mt->frames_dropped_unsent, 1, memory_order_relaxed);
             s->gap = 1;
+        } else {
+            slot = &s->fq[(s->fq_head + s->fq_len) % SRV_FRAME_SLOTS];
+            s->fq_len++;
         }
         if (s->gap)
             pf.flags |= PROTO_FLAG_RESYNC;
         s->gap = 0;
         if (s->format == PROTO_FORMAT_JSON) {
-            s->frame_len = proto_frame_encode_json(&pf, (char *)s->frame, sizeof s->frame);
-            s->frame_binary = 0;
+            slot->len = proto_frame_encode_json(&pf, (char *)slot->buf, sizeof slot->buf);
+            slot->binary = 0;
         } else {
-            s->frame_len = proto_frame_encode_binary(&pf, s->frame, sizeof s->frame);
-            s->frame_binary = 1;
+            slot->len = proto_frame_encode_binary(&pf, slot->buf, sizeof slot->buf);
+            slot->binary = 1;
         }
-        s->frame_seq = pf.seq;
-        s->frame_new = s->frame_len > 0;
+        slot->seq = pf.seq;
+        slot->made_ns = srv_clock_ns();
         notify = 1;
     }
     if (state) {
@@ -389,7 +402,7 @@ static void *worker_main(void *arg)
             for (int i = 0; i < w->nin; i++) {
                 srv_session *s = w->inbox[i];
                 s->n = 0;
-                s->grid_ns = s->t0_ns;
+                s->grid_ns = phase_slot(w->sim->srv->start_ns, s->t0_ns, fps);
                 s->due_ns = due_of(s, 0, fps);
                 if (heap_push(w, s) != 0) {
                     /* Cannot happen (the heap is reserved for max_sessions at start). If it
@@ -421,8 +434,16 @@ static void *worker_main(void *arg)
         if (stop)
             break;
 
-        uint64_t start = srv_clock_ns(), now = start;
+        uint64_t start = srv_clock_ns(), now = start, flushed = start;
         while (w->nheap && w->heap[0]->due_ns <= now + SIM_SLACK_NS) {
+            /* Hand over what is ready at least every millisecond: under load this loop may
+             * never run dry, and frames must not wait for it. */
+            if (now - flushed >= SIM_FLUSH_NS) {
+                flush_events(w);
+                atomic_fetch_add_explicit(&w->busy_ns, now - start, memory_order_relaxed);
+                atomic_store_explicit(&w->heartbeat_ns, now, memory_order_relaxed);
+                flushed = start = now;
+            }
             srv_session *s = w->heap[0];
             if (step_session(w, s, now)) {
                 heap_pop_top(w);
@@ -457,6 +478,7 @@ st_status srv_sim_start(srv_server *srv, int nthreads, srv_sim **out, st_error *
         return st_fail(err, ST_ENOMEM, 0, "workers: out of memory");
     }
     pthread_mutex_init(&sim->om, NULL);
+    atomic_init(&sim->wake_pending, 0);
     /* Workers must not take SIGINT/SIGTERM: the service thread's poll has to see them. */
     sigset_t all, old;
     sigfillset(&all);
@@ -487,11 +509,14 @@ st_status srv_sim_start(srv_server *srv, int nthreads, srv_sim **out, st_error *
             break;
         }
         w->started = 1;
+        char name[32];
+        snprintf(name, sizeof name, "stride-sim%d", i % 100); /* at most 15 characters */
+        pthread_setname_np(w->th, name); /* visible in top -H and /proc/PID/task/ * /comm */
     }
     pthread_sigmask(SIG_SETMASK, &old, NULL);
     *out = sim;
     if (rc != ST_OK)
-        srv_sim_stop(sim);
+        srv_sim_join(sim);
     return rc;
 }
 
@@ -553,7 +578,7 @@ int srv_sim_threads(const srv_sim *sim)
     return sim->n;
 }
 
-void srv_sim_stop(srv_sim *sim)
+void srv_sim_join(srv_sim *sim)
 {
     if (!sim)
         return;
@@ -566,7 +591,15 @@ void srv_sim_stop(srv_sim *sim)
         pthread_cond_signal(&w->cv);
         pthread_mutex_unlock(&w->m);
         pthread_join(w->th, NULL);
+        w->started = 0;
     }
+}
+
+void srv_sim_free(srv_sim *sim)
+{
+    if (!sim)
+        return;
+    srv_sim_join(sim);
     /* Every session a worker still knows of, plus those handed back and not yet freed. */
     for (int i = 0; i < sim->n; i++) {
         srv_worker *w = &sim->w[i];

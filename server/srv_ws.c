@@ -18,7 +18,7 @@ enum {
     RETRY_AFTER_MS = 1000,
 };
 
-static const uint64_t RATE_STREAK_NS = 3000000000ull; /* over the rate this long: bye */
+enum { RATE_BAD_WINDOWS = 3 }; /* seconds in a row over the message rate: bye */
 
 typedef struct ws_pss {
     srv_session *s;
@@ -117,6 +117,7 @@ int srv_ws_refuse_handshake(srv_server *srv, struct lws *wsi)
     lws_hdr_copy(wsi, uri, sizeof uri, WSI_TOKEN_GET_URI);
     if (strcmp(uri, "/ws") != 0) {
         atomic_fetch_add(&srv->metrics.handshakes_rejected[SRV_REJECT_PATH], 1);
+        lws_return_http_status(wsi, HTTP_STATUS_NOT_FOUND, "pose.v1 is served on /ws");
         return 1;
     }
     int olen = lws_hdr_copy(wsi, origin, sizeof origin, WSI_TOKEN_ORIGIN);
@@ -124,6 +125,7 @@ int srv_ws_refuse_handshake(srv_server *srv, struct lws *wsi)
     if (olen > 0 && !srv_origin_allowed(srv->cfg.origins, origin, host)) {
         atomic_fetch_add(&srv->metrics.handshakes_rejected[SRV_REJECT_ORIGIN], 1);
         lwsl_notice("refused WebSocket from origin %s\n", origin);
+        lws_return_http_status(wsi, HTTP_STATUS_FORBIDDEN, "origin not allowed");
         return 1;
     }
     return 0;
@@ -203,6 +205,9 @@ static void on_closed(srv_server *srv, ws_pss *pss)
         return;
     pss->s = NULL;
     int reason = s->closing ? s->close_reason : SRV_CLOSE_CLIENT;
+    lwsl_notice("session %s closed (%s%s)\n", s->sid,
+                reason == SRV_CLOSE_CLIENT ? "client" : proto_bye_name((proto_bye)reason),
+                s->closing && !s->close_now ? ", before its bye was sent" : "");
     atomic_fetch_add(&srv->metrics.sessions_closed[reason], 1);
     list_remove(srv, s);
     if (s->counted_ip)
@@ -302,17 +307,21 @@ static void apply_terrain(srv_server *srv, srv_session *s, const proto_client_ms
 static void handle_message(srv_server *srv, srv_session *s, struct lws *wsi)
 {
     uint64_t now = srv_clock_ns();
+    /* Rate-limit windows of one second: drops in RATE_BAD_WINDOWS consecutive windows mean
+     * a sustained flood (the bucket refills, so a flood always gets some messages through). */
+    if (now - s->rl_win_start_ns >= 1000000000ull) {
+        int consecutive = now - s->rl_win_start_ns < 2000000000ull;
+        s->rl_bad_windows = (s->rl_win_drops && consecutive) ? s->rl_bad_windows + 1 : 0;
+        s->rl_win_drops = 0;
+        s->rl_win_start_ns = now;
+    }
     if (!srv_bucket_take(&s->bucket, now)) {
-        /* A streak of drops ends only after a second without one: the messages a flood gets
-         * through as the bucket refills must not restart it. */
-        if (!s->rl_since_ns || now - s->rl_last_drop_ns > 1000000000ull)
-            s->rl_since_ns = now;
-        s->rl_last_drop_ns = now;
-        if (now - s->rl_since_ns > RATE_STREAK_NS) {
+        s->rl_win_drops++;
+        atomic_fetch_add(&srv->metrics.errors[PROTO_E_RATE_LIMITED], 1);
+        if (s->rl_bad_windows >= RATE_BAD_WINDOWS - 1) {
             send_bye(srv, s, PROTO_BYE_RATE_LIMITED, "message rate over the limit for 3 s");
             return;
         }
-        atomic_fetch_add(&srv->metrics.errors[PROTO_E_RATE_LIMITED], 1);
         if (now - s->rl_last_error_ns >= 1000000000ull) {
             s->rl_last_error_ns = now;
             proto_error e;
@@ -343,7 +352,13 @@ static void handle_message(srv_server *srv, srv_session *s, struct lws *wsi)
         return;
     }
     s->last_msg_ns = now;
-    lws_validity_confirmed(wsi);
+    /* Tells lws the peer is alive (no ping needed). Rescheduling its timer is a sorted-list
+     * insert over every connection (10% of the service thread at 1000 sessions when done per
+     * message), so do it at most every half ping interval. */
+    if (now - s->validity_ns >= (uint64_t)(srv->cfg.ping_interval_s * 0.5e9)) {
+        s->validity_ns = now;
+        lws_validity_confirmed(wsi);
+    }
     atomic_fetch_add_explicit(&srv->metrics.messages_in[m.type], 1, memory_order_relaxed);
     switch (m.type) {
     case PROTO_MSG_CONTROL:
@@ -488,23 +503,29 @@ static int on_writeable(srv_server *srv, struct lws *wsi, srv_session *s)
         len = s->state_len;
         memcpy(s->sendbuf + LWS_PRE, s->state, len);
         s->state_new = 0;
-    } else if (s->frame_new) {
-        s->frame_new = 0;
+    } else if (s->fq_len) {
         if (lag_ns(s, now) > ms_ns(srv->cfg.lag_soft_ms)) {
-            /* The client is behind on acks: withhold, and mark the gap for resync. */
-            s->frames_dropped++;
+            /* The client is behind on acks: withhold everything pending, resync later. */
+            s->frames_dropped += (uint64_t)s->fq_len;
+            atomic_fetch_add_explicit(&srv->metrics.frames_dropped_lag, (uint64_t)s->fq_len,
+                                      memory_order_relaxed);
+            s->fq_len = 0;
             s->gap = 1;
-            atomic_fetch_add_explicit(&srv->metrics.frames_dropped_lag, 1, memory_order_relaxed);
         } else {
-            len = s->frame_len;
-            binary = s->frame_binary;
-            seq = s->frame_seq;
-            memcpy(s->sendbuf + LWS_PRE, s->frame, len);
+            const struct srv_frame_slot *slot = &s->fq[s->fq_head];
+            srv_hist_observe_ns(&srv->metrics.frame_wait,
+                                now > slot->made_ns ? now - slot->made_ns : 0);
+            len = slot->len;
+            binary = slot->binary;
+            seq = slot->seq;
+            memcpy(s->sendbuf + LWS_PRE, slot->buf, len);
+            s->fq_head = (s->fq_head + 1) % SRV_FRAME_SLOTS;
+            s->fq_len--;
             s->frames_sent++;
             is_frame = 1;
         }
     }
-    more = s->state_new || s->frame_new;
+    more = s->state_new || s->fq_len > 0;
     pthread_mutex_unlock(&s->m);
     if (len) {
         int w =
