@@ -98,10 +98,16 @@ st_status gpdm_model_set_clips(gpdm_model *m, const gpdm_clip_id *clips, size_t 
     gpdm_clip_id *c = calloc(nclips ? nclips : 1, sizeof *c);
     if (!c)
         return ST_ENOMEM;
-    if (nclips)
-        memcpy(c, clips, nclips * sizeof *c);
-    for (size_t i = 0; i < nclips; i++)
-        c[i].name[GPDM_CLIP_NAME_MAX - 1] = '\0';
+    /* Field by field, never the whole struct: its padding (4 bytes after frames) and the
+     * tail of name may be indeterminate in the caller's copy. */
+    for (size_t i = 0; i < nclips; i++) {
+        size_t l = 0;
+        while (l < GPDM_CLIP_NAME_MAX - 1 && clips[i].name[l])
+            l++;
+        memcpy(c[i].name, clips[i].name, l);
+        c[i].frames = clips[i].frames;
+        c[i].hash = clips[i].hash;
+    }
     free(m->clips);
     m->clips = c;
     m->nclips = nclips;

@@ -71,7 +71,11 @@ st_status gpdm_model_build(const gpdm_data *raw, size_t q, const double *x, cons
                            const double *w, double lambda, double kappa2, gpdm_model **out,
                            st_error *err);
 
-/* Copies the layout text / the clip identities into the model (replacing earlier ones). */
+/* Copies the layout text / the clip identities into the model (replacing earlier ones). The
+ * clip table is copied field by field into zeroed memory (names cut at their NUL or at
+ * GPDM_CLIP_NAME_MAX - 1 bytes): whatever the caller's struct padding or the bytes after a
+ * name's NUL held is not carried over, so a model's clip table is fully determined by the
+ * identities and equals, byte for byte, the one gpdm_io_load rebuilds from the file. */
 st_status gpdm_model_set_layout(gpdm_model *m, const char *layout);
 st_status gpdm_model_set_clips(gpdm_model *m, const gpdm_clip_id *clips, size_t nclips);
 

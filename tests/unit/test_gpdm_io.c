@@ -94,6 +94,39 @@ static void test_round_trip(void)
     gpdm_model_free(m);
 }
 
+/* The clip table of a model is byte-for-byte what loading rebuilds, even when the caller's
+ * structs carry garbage in their padding and after the names' NUL (stack memory does, and
+ * what it holds changes with whatever ran before: e.g. OpenBLAS's threaded or single-thread
+ * path). */
+static void test_clip_table_is_normalised(void)
+{
+    gpdm_model *m = make_model(), *back = NULL;
+    CHECK(m != NULL);
+    if (!m)
+        return;
+    gpdm_clip_id clips[2];
+    memset(clips, 0xa5, sizeof clips);
+    memcpy(clips[0].name, "a.bvh", 6);
+    clips[0].frames = 9;
+    clips[0].hash = 0x1234567890abcdefull;
+    memcpy(clips[1].name, "b.bvh", 6);
+    clips[1].frames = 7;
+    clips[1].hash = 42;
+    CHECK_EQ_INT(gpdm_model_set_clips(m, clips, 2), ST_OK);
+    unsigned char *buf = NULL;
+    size_t len = 0;
+    st_error err = {0};
+    CHECK_EQ_INT(gpdm_io_save(m, &buf, &len, &err), ST_OK);
+    CHECK_EQ_INT(gpdm_io_load(buf, len, &back, &err), ST_OK);
+    CHECK(back != NULL && back->nclips == 2);
+    if (back && back->nclips == 2)
+        CHECK(memcmp(m->clips, back->clips, 2 * sizeof(gpdm_clip_id)) == 0);
+    CHECK(strcmp(m->clips[1].name, "b.bvh") == 0 && m->clips[1].frames == 7);
+    free(buf);
+    gpdm_model_free(back);
+    gpdm_model_free(m);
+}
+
 static void expect_reject(const unsigned char *buf, size_t len, const char *needle)
 {
     gpdm_model *back = NULL;
@@ -201,6 +234,7 @@ int main(void)
 {
     RUN(test_fnv);
     RUN(test_round_trip);
+    RUN(test_clip_table_is_normalised);
     RUN(test_rejects_bad_files);
     return test_summary();
 }
