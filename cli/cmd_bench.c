@@ -27,6 +27,37 @@ static double bench_now(void *ctx)
     return (double)t.tv_sec + 1e-9 * (double)t.tv_nsec;
 }
 
+/* CPU time of the calling thread: the time split of a training run is measured with it, so
+ * that it counts work done, not time spent waiting for a core on a shared machine. */
+static double bench_thread_cpu(void *ctx)
+{
+    (void)ctx;
+    struct timespec t;
+    clock_gettime(CLOCK_THREAD_CPUTIME_ID, &t);
+    return (double)t.tv_sec + 1e-9 * (double)t.tv_nsec;
+}
+
+static double bench_process_cpu(void)
+{
+    struct timespec t;
+    clock_gettime(CLOCK_PROCESS_CPUTIME_ID, &t);
+    return (double)t.tv_sec + 1e-9 * (double)t.tv_nsec;
+}
+
+/* "1.23 4.56 7.89" from /proc/loadavg, or "unknown". */
+static const char *bench_loadavg(char *buf, size_t size)
+{
+    snprintf(buf, size, "unknown");
+    FILE *f = fopen("/proc/loadavg", "r");
+    if (!f)
+        return buf;
+    double a, b, c;
+    if (fscanf(f, "%lf %lf %lf", &a, &b, &c) == 3)
+        snprintf(buf, size, "%.2f %.2f %.2f", a, b, c);
+    fclose(f);
+    return buf;
+}
+
 static void bench_usage(FILE *out)
 {
     fprintf(out,
@@ -34,7 +65,9 @@ static void bench_usage(FILE *out)
             "Benchmarks GPDM training on data/mocap/*.bvh (or the given files): seconds per\n"
             "full objective+gradient evaluation with 1 and 2 threads, a training run with the\n"
             "share of time in Cholesky / inverse / other BLAS versus the rest, and the numpy\n"
-            "reference (bench/gpdm_numpy_ref.py, Debian python3-numpy) on the same data.\n\n"
+            "reference (bench/gpdm_numpy_ref.py, Debian python3-numpy) on the same data.\n"
+            "The machine may be shared: the training run also reports its CPU time and the\n"
+            "load average, and its time split is in CPU seconds of the threads doing the work.\n\n"
             "options:\n"
             "  --iters N         training iterations (default 2000; 0 skips training)\n"
             "  --evals N         objective+gradient evaluations to time (default 20)\n"
@@ -181,7 +214,7 @@ static int bench_train(int argc, char **argv)
         i++;
     }
 
-    char why[1024] = "";
+    char why[1024] = "", lbuf[64];
     char **defaults = NULL;
     size_t ndefaults = 0;
     if (nfiles == 0) {
@@ -208,8 +241,9 @@ static int bench_train(int argc, char **argv)
         goto done;
     }
     size_t n = ts.n, d = ts.d, q = 4;
-    printf("bench train: %zu clips, %zu frames, d = %zu, q = %zu (data loaded in %.2f s)\n",
-           ts.nclips, n, d, q, bench_now(NULL) - t0);
+    printf("bench train: %zu clips, %zu frames, d = %zu, q = %zu (data loaded in %.2f s); load "
+           "average %s\n",
+           ts.nclips, n, d, q, bench_now(NULL) - t0, bench_loadavg(lbuf, sizeof lbuf));
     mat_blas_set_threads(1);
     gpdm_exec ex;
     pe = pair_exec_create();
@@ -282,34 +316,39 @@ static int bench_train(int argc, char **argv)
         gpdm_train_opts_default(&o);
         o.iters = (int)iters;
         o.exec = threads == 2 && pe ? &ex : NULL;
-        o.now_fn = bench_now;
+        o.now_fn = bench_thread_cpu;
         gpdm_train_report rep;
         gpdm_data raw = {ts.y, n, d, n, ts.starts, ts.nclips};
-        double tt = bench_now(NULL);
+        double tt = bench_now(NULL), ct = bench_process_cpu();
         if (gpdm_train(&raw, &o, &model, &rep, &err) != ST_OK) {
             fprintf(stderr, "stride bench train: %s\n", err.msg);
             goto done;
         }
-        double wall = bench_now(NULL) - tt;
+        double wall = bench_now(NULL) - tt, cpu = bench_process_cpu() - ct;
         const gpdm_time_stats *s = &rep.ts;
         double lin = s->chol + s->inverse + s->blas;
         double work = lin + s->kernel + s->other;
+        int it = rep.iters ? rep.iters : 1;
         printf("training: %d iterations in %.2f s = %.2f ms per iteration (%ld threads), "
                "objective %.4f -> %.4f\n",
-               rep.iters, wall, 1e3 * wall / (rep.iters ? rep.iters : 1), o.exec ? 2L : 1L,
-               rep.f_init, rep.f_final);
+               rep.iters, wall, 1e3 * wall / it, o.exec ? 2L : 1L, rep.f_init, rep.f_final);
+        printf("  CPU %.2f s = %.2f ms per iteration (%.2f cores busy on average); load "
+               "average %s\n",
+               cpu, 1e3 * cpu / it, cpu / wall, bench_loadavg(lbuf, sizeof lbuf));
         printf("  %d objective values, %d gradients (%.2f and %.2f per iteration), %d accepted\n",
-               rep.nf, rep.ng, (double)rep.nf / rep.iters, (double)rep.ng / rep.iters,
-               rep.accepted);
-        printf("  time in the objective, summed over its two halves: %.2f s\n", work);
-        printf("    Cholesky (dpotrf)      %7.2f s  %5.1f%%\n", s->chol, 100.0 * s->chol / work);
-        printf("    inverse (trtri+lauum)  %7.2f s  %5.1f%%\n", s->inverse,
+               rep.nf, rep.ng, (double)rep.nf / it, (double)rep.ng / it, rep.accepted);
+        printf("  CPU time in the objective: %.2f s (pose half %.2f s, dynamics half %.2f s)\n",
+               work, s->work_y, s->work_x);
+        printf("    Cholesky (dpotrf)              %6.2f s  %5.1f%%\n", s->chol,
+               100.0 * s->chol / work);
+        printf("    inverse (trtri+lauum)          %6.2f s  %5.1f%%\n", s->inverse,
                100.0 * s->inverse / work);
-        printf("    other BLAS (trsm, syrk, potrs) %5.2f s  %5.1f%%\n", s->blas,
+        printf("    other BLAS (trsm, syrk, symm)  %6.2f s  %5.1f%%\n", s->blas,
                100.0 * s->blas / work);
-        printf("    kernels (distances, exp) %5.2f s  %5.1f%%\n", s->kernel,
+        printf("    kernels (distances, exp, fill) %6.2f s  %5.1f%%\n", s->kernel,
                100.0 * s->kernel / work);
-        printf("    gradient passes, rest  %7.2f s  %5.1f%%\n", s->other, 100.0 * s->other / work);
+        printf("    gradient passes, rest          %6.2f s  %5.1f%%\n", s->other,
+               100.0 * s->other / work);
         printf("  Cholesky/inverse/BLAS: %.1f%% of the objective's time\n", 100.0 * lin / work);
         printf("  learned theta_Y: gamma %.4g beta %.4g; theta_X: a_rbf %.4g gamma %.4g a_lin "
                "%.4g beta %.4g\n",

@@ -241,6 +241,8 @@ void gpdm_obj_get_stats(const gpdm_obj *o, gpdm_time_stats *out)
     out->inverse = a->inverse + b->inverse;
     out->blas = a->blas + b->blas;
     out->other = a->other + b->other;
+    out->work_y = a->kernel + a->chol + a->inverse + a->blas + a->other;
+    out->work_x = b->kernel + b->chol + b->inverse + b->blas + b->other;
     out->evals_f = a->evals_f + b->evals_f;
     out->evals_g = a->evals_g + b->evals_g;
 }

@@ -76,6 +76,8 @@ typedef struct gpdm_time_stats {
     double inverse; /* dpotri */
     double blas;    /* dtrsm, dsymm, dsyrk */
     double other;   /* fused gradient loops, gathers, scatters */
+    double work_y;  /* the five above, pose half (K_Y) only */
+    double work_x;  /* the five above, dynamics half (K_X) only */
     long evals_f;   /* kernel halves that needed a new factorisation */
     long evals_g;   /* kernel halves that needed a new inverse */
 } gpdm_time_stats;
