@@ -7,7 +7,9 @@
  *
  * Cache: a half keeps its state for the last p it saw. FACTORED means its buffer k holds the
  * Cholesky factor; INVERTED means k holds K^-1 (lower triangle) and z holds K^-1 * targets.
- * The value needs FACTORED or better; the gradient needs INVERTED.
+ * The value needs FACTORED or better; the gradient needs INVERTED. have_grad says the half's
+ * gradient (gin, sums, its share of the latent gradient) is ready for the current p and w.
+ * When both halves already have what a call asks for, nothing is dispatched.
  */
 #include "gpdm_obj.h"
 
@@ -37,7 +39,7 @@ typedef struct gpdm__half {
     double *gin;     /* n x q: dL/d(inputs) from this half's kernel */
     double *scratch; /* n (q + 1): the gradient pass */
     double *quad;    /* ntgt: target_k^T K^-1 target_k */
-    int state, have_quad;
+    int state, have_quad, have_grad;
     int z_half; /* z holds L^-1 targets (FACTORED state, after the value) */
     double logdet, jitter;
     gp_grad_sums sums;
@@ -67,6 +69,8 @@ struct gpdm_obj {
     void *clock_ctx;
     /* what the current evaluation asks of the halves */
     int want_f, want_g;
+    int spec;     /* want_g only because of prefetch: a failure there is not this call's */
+    int prefetch; /* value-only calls also prepare the gradient (gpdm_obj_set_prefetch) */
 };
 
 static double gpdm__now(const gpdm_obj *o)
@@ -227,6 +231,11 @@ void gpdm_obj_set_exec(gpdm_obj *o, const gpdm_exec *ex)
         o->exec = *ex;
 }
 
+void gpdm_obj_set_prefetch(gpdm_obj *o, int on)
+{
+    o->prefetch = on != 0;
+}
+
 void gpdm_obj_set_clock(gpdm_obj *o, gpdm_clock_fn now_fn, void *ctx)
 {
     o->now_fn = now_fn;
@@ -340,6 +349,7 @@ st_status gpdm_obj_set_w(gpdm_obj *o, const double *w)
             return ST_EINVAL;
     }
     memcpy(o->w, w, o->d * sizeof *w);
+    o->hy.have_grad = 0; /* G_Y depends on w */
     return ST_OK;
 }
 
@@ -361,6 +371,7 @@ void gpdm_obj_invalidate(gpdm_obj *o)
     o->key_valid = 0;
     o->hy.state = o->hx.state = SIDE_NONE;
     o->hy.have_quad = o->hx.have_quad = 0;
+    o->hy.have_grad = o->hx.have_grad = 0;
 }
 
 /* ---- the two halves ------------------------------------------------------------------- */
@@ -414,6 +425,7 @@ static st_status gpdm__factor(gpdm_obj *o, gpdm__half *h, int dyn)
         return ST_ENUMERIC;
     h->state = SIDE_FACTORED;
     h->have_quad = 0;
+    h->have_grad = 0;
     h->z_half = 0;
     return ST_OK;
 }
@@ -489,19 +501,14 @@ static st_status gpdm__invert(gpdm_obj *o, gpdm__half *h)
     return ST_OK;
 }
 
-static st_status gpdm__half_run(gpdm_obj *o, gpdm__half *h, int dyn)
+/* This half's gradient at the current point: K^-1, G and the fused pass. */
+static st_status gpdm__half_grad(gpdm_obj *o, gpdm__half *h, int dyn)
 {
     st_status st;
-    if (h->state == SIDE_NONE && (st = gpdm__factor(o, h, dyn)) != ST_OK)
+    if (h->state != SIDE_INVERTED && (st = gpdm__invert(o, h)) != ST_OK)
         return st;
-    if (o->want_f && !h->have_quad && h->state == SIDE_FACTORED && (st = gpdm__quad(o, h)) != ST_OK)
+    if (!h->have_quad && (st = gpdm__quad(o, h)) != ST_OK)
         return st;
-    if (o->want_g && h->state != SIDE_INVERTED && (st = gpdm__invert(o, h)) != ST_OK)
-        return st;
-    if ((o->want_f || o->want_g) && !h->have_quad && (st = gpdm__quad(o, h)) != ST_OK)
-        return st;
-    if (!o->want_g)
-        return ST_OK;
 
     size_t n = h->n, q = o->q;
     double t0 = gpdm__now(o), c1, c2;
@@ -576,7 +583,34 @@ static st_status gpdm__half_run(gpdm_obj *o, gpdm__half *h, int dyn)
         }
     }
     h->ts.other += gpdm__now(o) - t0;
+    h->have_grad = 1;
     return ST_OK;
+}
+
+static st_status gpdm__half_run(gpdm_obj *o, gpdm__half *h, int dyn)
+{
+    st_status st;
+    if (h->state == SIDE_NONE && (st = gpdm__factor(o, h, dyn)) != ST_OK)
+        return st;
+    if (o->want_f && !h->have_quad && h->state == SIDE_FACTORED && (st = gpdm__quad(o, h)) != ST_OK)
+        return st;
+    if (!o->want_g || h->have_grad)
+        return ST_OK;
+    st = gpdm__half_grad(o, h, dyn);
+    if (st != ST_OK && o->spec) {
+        /* Only prefetched: the value stands. k may be half inverted, so start over when the
+         * gradient is asked for, which then reports the failure. */
+        h->state = SIDE_NONE;
+        h->have_grad = 0;
+        return ST_OK;
+    }
+    return st;
+}
+
+/* Whether h already has what the current call asks for. */
+static int gpdm__half_ready(const gpdm_obj *o, const gpdm__half *h)
+{
+    return h->state != SIDE_NONE && (!o->want_f || h->have_quad) && (!o->want_g || h->have_grad);
 }
 
 static void gpdm__job_y(void *arg)
@@ -607,9 +641,13 @@ static st_status gpdm__prepare(gpdm_obj *o, const double *p, int want_f, int wan
         o->key_valid = 1;
         o->hy.state = o->hx.state = SIDE_NONE;
         o->hy.have_quad = o->hx.have_quad = 0;
+        o->hy.have_grad = o->hx.have_grad = 0;
     }
     o->want_f = want_f;
-    o->want_g = want_g;
+    o->want_g = want_g || (want_f && o->prefetch);
+    o->spec = !want_g && o->want_g;
+    if (gpdm__half_ready(o, &o->hy) && gpdm__half_ready(o, &o->hx))
+        return ST_OK;
     if (o->have_exec)
         o->exec.run2(o->exec.ctx, gpdm__job_y, o, gpdm__job_x, o);
     else {
@@ -719,5 +757,6 @@ st_status gpdm_obj_update_w(gpdm_obj *o, const double *p)
             return ST_ENUMERIC;
         o->w[k] = sqrt(n / den);
     }
+    o->hy.have_grad = 0; /* G_Y depends on w */
     return ST_OK;
 }

@@ -103,6 +103,13 @@ void gpdm_obj_destroy(gpdm_obj *o);
  * executor struct is copied. */
 void gpdm_obj_set_exec(gpdm_obj *o, const gpdm_exec *ex);
 void gpdm_obj_set_clock(gpdm_obj *o, gpdm_clock_fn now_fn, void *ctx);
+/* Prefetch (off by default): a call asking only for the value also computes and keeps the
+ * gradient at that point. SCG asks for the gradient at almost every trial point it has just
+ * valued (it accepts about 99% of them on our data); with prefetch the two halves are
+ * dispatched once per point instead of twice, and the gradient call finds the result ready.
+ * Values and gradients are the same bits either way; a rejected trial costs an unneeded
+ * inverse. A failure in the prefetched part does not fail the value call. */
+void gpdm_obj_set_prefetch(gpdm_obj *o, int on);
 void gpdm_obj_get_stats(const gpdm_obj *o, gpdm_time_stats *out);
 void gpdm_obj_reset_stats(gpdm_obj *o);
 

@@ -164,6 +164,7 @@ st_status gpdm_train(const gpdm_data *raw, const gpdm_train_opts *opts, gpdm_mod
     if ((st = gpdm_obj_create(&cd, q, opts->lambda, opts->kappa2, &obj, err)) != ST_OK)
         goto done;
     gpdm_obj_set_exec(obj, opts->exec);
+    gpdm_obj_set_prefetch(obj, 1);
     gpdm_obj_set_clock(obj, opts->now_fn, opts->clock_ctx);
     size_t np = gpdm_obj_nparams(obj);
     p = calloc(np, sizeof *p);

@@ -197,6 +197,55 @@ static void test_gradient_finite_differences(void)
     gpdm_obj_destroy(o);
 }
 
+/* Prefetch changes when the gradient is computed, not what it is: the same bits with and
+ * without it, also after w changes (the pose half's cached gradient depends on w). */
+static void test_prefetch_same_bits(void)
+{
+    tiny_set t;
+    tiny_make(&t);
+    gpdm_obj *a = tiny_obj(&t, 0.0), *b = tiny_obj(&t, 0.0);
+    if (!a || !b) {
+        CHECK(0);
+        gpdm_obj_destroy(a);
+        gpdm_obj_destroy(b);
+        return;
+    }
+    gpdm_obj_set_prefetch(b, 1);
+    double p[TINY_NP], ga[TINY_NP], gb[TINY_NP], fa, fb;
+    gpdm_obj_pack(a, t.x, &t.hyp, p);
+    for (int step = 0; step < 4; step++) {
+        if (step == 1) {
+            double w[TINY_D] = {0.7, 0.85, 1.0, 1.15, 1.3};
+            CHECK_EQ_INT(gpdm_obj_set_w(a, w), ST_OK);
+            CHECK_EQ_INT(gpdm_obj_set_w(b, w), ST_OK);
+        } else if (step == 2) {
+            CHECK_EQ_INT(gpdm_obj_update_w(a, p), ST_OK);
+            CHECK_EQ_INT(gpdm_obj_update_w(b, p), ST_OK);
+        } else if (step == 3) {
+            p[3] += 0.01; /* a new point */
+        }
+        CHECK_EQ_INT(gpdm_obj_eval(a, p, &fa, NULL, NULL), ST_OK);
+        CHECK_EQ_INT(gpdm_obj_eval(b, p, &fb, NULL, NULL), ST_OK);
+        CHECK(fa == fb);
+        CHECK_EQ_INT(gpdm_obj_eval(a, p, &fa, ga, NULL), ST_OK);
+        CHECK_EQ_INT(gpdm_obj_eval(b, p, &fb, gb, NULL), ST_OK);
+        CHECK(fa == fb && memcmp(ga, gb, sizeof ga) == 0);
+        /* and what a fresh objective with the same w computes from scratch */
+        gpdm_obj *c = tiny_obj(&t, 0.0);
+        double gc[TINY_NP], fc;
+        CHECK(c != NULL);
+        if (!c)
+            break;
+        CHECK_EQ_INT(gpdm_obj_set_w(c, gpdm_obj_w(a)), ST_OK);
+        CHECK_EQ_INT(gpdm_obj_eval(c, p, &fc, NULL, NULL), ST_OK);
+        CHECK_EQ_INT(gpdm_obj_eval(c, p, &fc, gc, NULL), ST_OK);
+        CHECK(fc == fb && memcmp(gc, gb, sizeof gc) == 0);
+        gpdm_obj_destroy(c);
+    }
+    gpdm_obj_destroy(a);
+    gpdm_obj_destroy(b);
+}
+
 static void test_closed_form_w(void)
 {
     tiny_set t;
@@ -531,6 +580,7 @@ int main(void)
     RUN(test_objective_oracle);
     RUN(test_gradient_oracle);
     RUN(test_gradient_finite_differences);
+    RUN(test_prefetch_same_bits);
     RUN(test_closed_form_w);
     RUN(test_clip_order_invariance);
     RUN(test_theta_clamp);
