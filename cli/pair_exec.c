@@ -1,4 +1,9 @@
-/* pair_exec.c - persistent worker thread running the second of two jobs (see pair_exec.h). */
+/* pair_exec.c - persistent worker thread running the second of two jobs (see pair_exec.h).
+ *
+ * The caller posts job b, runs job a, and then runs b itself if the worker has not picked it
+ * up yet. On a loaded machine the worker may wait milliseconds for a core after being woken;
+ * the caller then does not wait for it. A job is claimed under the mutex, so exactly one
+ * thread runs it; the jobs write disjoint memory, so results do not depend on which one. */
 #include "pair_exec.h"
 
 #include <pthread.h>
@@ -10,7 +15,7 @@ struct pair_exec {
     pthread_cond_t cv_job, cv_done;
     gpdm_job_fn job;
     void *arg;
-    unsigned long posted, finished;
+    unsigned long posted, claimed, finished;
     int quit;
 };
 
@@ -19,10 +24,11 @@ static void *pair_exec_main(void *p)
     pair_exec *pe = p;
     pthread_mutex_lock(&pe->mu);
     for (;;) {
-        while (!pe->quit && pe->posted == pe->finished)
+        while (!pe->quit && pe->posted == pe->claimed)
             pthread_cond_wait(&pe->cv_job, &pe->mu);
         if (pe->quit)
             break;
+        pe->claimed++;
         gpdm_job_fn job = pe->job;
         void *arg = pe->arg;
         pthread_mutex_unlock(&pe->mu);
@@ -46,6 +52,14 @@ static void pair_exec_run2(void *ctx, gpdm_job_fn a, void *arg_a, gpdm_job_fn b,
     pthread_mutex_unlock(&pe->mu);
     a(arg_a);
     pthread_mutex_lock(&pe->mu);
+    if (pe->claimed != pe->posted) {
+        /* The worker has not started b: run it here rather than wait for it. */
+        pe->claimed++;
+        pthread_mutex_unlock(&pe->mu);
+        b(arg_b);
+        pthread_mutex_lock(&pe->mu);
+        pe->finished++;
+    }
     while (pe->finished != pe->posted)
         pthread_cond_wait(&pe->cv_done, &pe->mu);
     pthread_mutex_unlock(&pe->mu);

@@ -1,5 +1,7 @@
 /* pair_exec.h - a two-job executor over pthreads for the GPDM objective (core/ has no
- * threads): the caller's thread runs one job while a persistent worker runs the other. */
+ * threads): the caller's thread runs one job while a persistent worker runs the other; when
+ * the worker has not started its job by the time the caller is done with its own, the caller
+ * runs it too. */
 #ifndef CLI_PAIR_EXEC_H
 #define CLI_PAIR_EXEC_H
 
