@@ -119,66 +119,32 @@ double gp_exp(double v)
 
 /* ---- distances and RBF part --------------------------------------------------------------- */
 
-/* From points: r and e. From distances (x NULL): e only, r read. */
-GP__INLINE void gp__build_impl(const double *x, size_t ldx, size_t n, size_t q, double cg,
-                               double amp, double *r, double *e, size_t ld)
+/* e = amp exp(cg r) from the distances r (e may alias r). */
+GP__INLINE void gp__rbf_impl(const double *r, size_t n, double cg, double amp, double *e, size_t ld)
 {
     for (size_t j = 0; j < n; j++) {
-        double *rc = r + j * ld, *ec = e + j * ld;
+        const double *rc = r + j * ld;
+        double *ec = e + j * ld;
         size_t i = j;
-        if (x) {
-            for (; i + 4 <= n; i += 4) {
-                gp__v4 acc = {0.0, 0.0, 0.0, 0.0};
-                for (size_t c = 0; c < q; c++) {
-                    gp__v4 dv = gp__load(x + c * ldx + i) - x[j + c * ldx];
-                    acc += dv * dv;
-                }
-                gp__store(rc + i, acc);
-                gp__store(ec + i, gp__exp4(acc * cg) * amp);
-            }
-            for (; i < n; i++) {
-                double acc = 0.0;
-                for (size_t c = 0; c < q; c++) {
-                    double dv = x[i + c * ldx] - x[j + c * ldx];
-                    acc += dv * dv;
-                }
-                rc[i] = acc;
-                ec[i] = gp__exp1(acc * cg) * amp;
-            }
-        } else {
-            for (; i + 4 <= n; i += 4)
-                gp__store(ec + i, gp__exp4(gp__load(rc + i) * cg) * amp);
-            for (; i < n; i++)
-                ec[i] = gp__exp1(rc[i] * cg) * amp;
-        }
+        for (; i + 4 <= n; i += 4)
+            gp__store(ec + i, gp__exp4(gp__load(rc + i) * cg) * amp);
+        for (; i < n; i++)
+            ec[i] = gp__exp1(rc[i] * cg) * amp;
     }
 }
 
-static void gp__build_generic(const double *x, size_t ldx, size_t n, size_t q, double cg,
-                              double amp, double *r, double *e, size_t ld)
+static void gp__rbf_generic(const double *r, size_t n, double cg, double amp, double *e, size_t ld)
 {
-    gp__build_impl(x, ldx, n, q, cg, amp, r, e, ld);
+    gp__rbf_impl(r, n, cg, amp, e, ld);
 }
 
 #if GP__HAVE_AVX2
-GP__AVX2 static void gp__build_avx2(const double *x, size_t ldx, size_t n, size_t q, double cg,
-                                    double amp, double *r, double *e, size_t ld)
+GP__AVX2 static void gp__rbf_avx2(const double *r, size_t n, double cg, double amp, double *e,
+                                  size_t ld)
 {
-    gp__build_impl(x, ldx, n, q, cg, amp, r, e, ld);
+    gp__rbf_impl(r, n, cg, amp, e, ld);
 }
 #endif
-
-static void gp__build(const double *x, size_t ldx, size_t n, size_t q, double cg, double amp,
-                      double *r, double *e, size_t ld)
-{
-#if GP__HAVE_AVX2
-    if (gp__avx2()) {
-        gp__build_avx2(x, ldx, n, q, cg, amp, r, e, ld);
-        return;
-    }
-#endif
-    gp__build_generic(x, ldx, n, q, cg, amp, r, e, ld);
-}
 
 void gp_sqdist_lower(const double *x, size_t ldx, size_t n, size_t q, double *r, size_t ldr)
 {
@@ -199,7 +165,13 @@ void gp_rbf_lower(const double *r, size_t ldr, size_t n, double gamma, double am
                   size_t lde)
 {
     if (ldr == lde) {
-        gp__build(NULL, 0, n, 0, -0.5 * gamma, amp, (double *)r, e, lde); /* r only read */
+#if GP__HAVE_AVX2
+        if (gp__avx2()) {
+            gp__rbf_avx2(r, n, -0.5 * gamma, amp, e, lde);
+            return;
+        }
+#endif
+        gp__rbf_generic(r, n, -0.5 * gamma, amp, e, lde);
         return;
     }
     for (size_t j = 0; j < n; j++)
@@ -207,10 +179,98 @@ void gp_rbf_lower(const double *r, size_t ldr, size_t n, double gamma, double am
             e[i + j * lde] = gp__exp1(r[i + j * ldr] * (-0.5 * gamma)) * amp;
 }
 
-void gp_rbf_build(const double *x, size_t ldx, size_t n, size_t q, double gamma, double amp,
-                  double *r, double *e, size_t ld)
+/* e = amp exp(cg |x_i - x_j|^2) and k = e (+ a_lin x_i.x_j when lin) + noise on the diagonal,
+ * in one pass. k gets the same bits gp_fy_matrix / gp_fx_matrix would compute from e. */
+GP__INLINE void gp__kernel_impl(const double *x, size_t ldx, size_t n, size_t q, double cg,
+                                double amp, int lin, double a_lin, double noise, double *e,
+                                double *k, size_t ld)
 {
-    gp__build(x, ldx, n, q, -0.5 * gamma, amp, r, e, ld);
+    for (size_t j = 0; j < n; j++) {
+        double *ec = e + j * ld, *kc = k + j * ld;
+        double xj[GP_QMAX], xl[GP_QMAX];
+        for (size_t c = 0; c < q; c++) {
+            xj[c] = x[j + c * ldx];
+            xl[c] = a_lin * xj[c];
+        }
+        size_t i = j;
+        for (; i + 4 <= n; i += 4) {
+            gp__v4 acc = {0.0, 0.0, 0.0, 0.0}, dot = {0.0, 0.0, 0.0, 0.0};
+            for (size_t c = 0; c < q; c++) {
+                gp__v4 xi = gp__load(x + c * ldx + i);
+                gp__v4 dv = xi - xj[c];
+                acc += dv * dv;
+                dot += xi * xl[c];
+            }
+            gp__v4 ev = gp__exp4(acc * cg) * amp;
+            gp__store(ec + i, ev);
+            gp__store(kc + i, lin ? dot + ev : ev);
+        }
+        for (; i < n; i++) {
+            double acc = 0.0, dot = 0.0;
+            for (size_t c = 0; c < q; c++) {
+                double xi = x[i + c * ldx];
+                double dv = xi - xj[c];
+                acc += dv * dv;
+                dot += xi * xl[c];
+            }
+            double ev = gp__exp1(acc * cg) * amp;
+            ec[i] = ev;
+            kc[i] = lin ? dot + ev : ev;
+        }
+        kc[j] += noise;
+    }
+}
+
+static void gp__kernel_generic(const double *x, size_t ldx, size_t n, size_t q, double cg,
+                               double amp, int lin, double a_lin, double noise, double *e,
+                               double *k, size_t ld)
+{
+    gp__kernel_impl(x, ldx, n, q, cg, amp, lin, a_lin, noise, e, k, ld);
+}
+
+#if GP__HAVE_AVX2
+GP__AVX2 static void gp__kernel_avx2(const double *x, size_t ldx, size_t n, size_t q, double cg,
+                                     double amp, int lin, double a_lin, double noise, double *e,
+                                     double *k, size_t ld)
+{
+    gp__kernel_impl(x, ldx, n, q, cg, amp, lin, a_lin, noise, e, k, ld);
+}
+#endif
+
+static void gp__kernel(const double *x, size_t ldx, size_t n, size_t q, double cg, double amp,
+                       int lin, double a_lin, double noise, double *e, double *k, size_t ld)
+{
+#if GP__HAVE_AVX2
+    if (gp__avx2()) {
+        gp__kernel_avx2(x, ldx, n, q, cg, amp, lin, a_lin, noise, e, k, ld);
+        return;
+    }
+#endif
+    gp__kernel_generic(x, ldx, n, q, cg, amp, lin, a_lin, noise, e, k, ld);
+}
+
+void gp_fy_build(const double *x, size_t ldx, size_t n, size_t q, const gp_fy_hyp *h, double *e,
+                 double *k, size_t ld)
+{
+    if (q > GP_QMAX) {
+        gp_sqdist_lower(x, ldx, n, q, e, ld);
+        gp_rbf_lower(e, ld, n, h->gamma, 1.0, e, ld);
+        gp_fy_matrix(e, ld, n, h, k, ld);
+        return;
+    }
+    gp__kernel(x, ldx, n, q, -0.5 * h->gamma, 1.0, 0, 0.0, 1.0 / h->beta, e, k, ld);
+}
+
+void gp_fx_build(const double *x, size_t ldx, size_t n, size_t q, const gp_fx_hyp *h, double *e,
+                 double *k, size_t ld)
+{
+    if (q > GP_QMAX) {
+        gp_sqdist_lower(x, ldx, n, q, e, ld);
+        gp_rbf_lower(e, ld, n, h->gamma, h->a_rbf, e, ld);
+        gp_fx_matrix(e, ld, x, ldx, n, q, h, k, ld);
+        return;
+    }
+    gp__kernel(x, ldx, n, q, -0.5 * h->gamma, h->a_rbf, 1, h->a_lin, 1.0 / h->beta, e, k, ld);
 }
 
 void gp_fy_matrix(const double *e, size_t lde, size_t n, const gp_fy_hyp *h, double *k, size_t ldk)
@@ -288,17 +348,17 @@ void gp_fx_matrix(const double *e, size_t lde, const double *x, size_t ldx, size
     gp__fx_generic(e, lde, x, ldx, n, q, h->a_lin, noise, k, ldk);
 }
 
-/* One pass over the lower triangle: B = (c1 kinv - c2 t) o e, its sums, row sums, B x and
- * (when kx) kinv x. bx, rowsum and kx (n x q, leading dimension n) start at zero. */
-GP__INLINE void gp__grad_impl(const double *kinv, const double *t, const double *e, const double *r,
-                              size_t ld, size_t n, double c1, double c2, const double *x,
-                              size_t ldx, size_t q, double *rowsum, double *bx, double *kx,
-                              double out[3])
+/* One pass over the lower triangle: B = (c1 kinv - c2 t) o e, its sums, the off-diagonal row
+ * sums and B x, and (when kx) kinv x. bx, rowsum and kx (n x q, leading dimension n) start at
+ * zero. out gets sum_b and the trace; sum_ger is formed afterwards from rowsum and bx. */
+GP__INLINE void gp__grad_impl(const double *kinv, const double *t, const double *e, size_t ld,
+                              size_t n, double c1, double c2, const double *x, size_t ldx, size_t q,
+                              double *rowsum, double *bx, double *kx, double out[2])
 {
-    gp__v4 vb = {0, 0, 0, 0}, vger = {0, 0, 0, 0};
-    double sb = 0.0, sger = 0.0, sdiag = 0.0, trace = 0.0;
+    gp__v4 vb = {0, 0, 0, 0};
+    double sb = 0.0, sdiag = 0.0, trace = 0.0;
     for (size_t j = 0; j < n; j++) {
-        const double *kc = kinv + j * ld, *ec = e + j * ld, *rc = r + j * ld, *tc = t + j * ld;
+        const double *kc = kinv + j * ld, *ec = e + j * ld, *tc = t + j * ld;
         double xj[GP_QMAX];
         gp__v4 accb[GP_QMAX], acck[GP_QMAX];
         double tailb[GP_QMAX], tailk[GP_QMAX];
@@ -317,7 +377,6 @@ GP__INLINE void gp__grad_impl(const double *kinv, const double *t, const double 
             gp__v4 kv = gp__load(kc + i);
             gp__v4 b = (kv * c1 - gp__load(tc + i) * c2) * gp__load(ec + i);
             vb += b;
-            vger += b * gp__load(rc + i);
             gp__store(rowsum + i, gp__load(rowsum + i) + b);
             vrow += b;
             for (size_t c = 0; c < q; c++) {
@@ -334,7 +393,6 @@ GP__INLINE void gp__grad_impl(const double *kinv, const double *t, const double 
             double kv = kc[i];
             double b = (kv * c1 - tc[i] * c2) * ec[i];
             sb += b;
-            sger += b * rc[i];
             rowsum[i] += b;
             row += b;
             for (size_t c = 0; c < q; c++) {
@@ -355,31 +413,28 @@ GP__INLINE void gp__grad_impl(const double *kinv, const double *t, const double 
         }
     }
     out[0] = 2.0 * (gp__hsum(vb) + sb) + sdiag; /* sum_b over both triangles */
-    out[1] = 2.0 * (gp__hsum(vger) + sger);
-    out[2] = trace;
+    out[1] = trace;
 }
 
-static void gp__grad_generic(const double *kinv, const double *t, const double *e, const double *r,
-                             size_t ld, size_t n, double c1, double c2, const double *x, size_t ldx,
-                             size_t q, double *rowsum, double *bx, double *kx, double out[3])
+static void gp__grad_generic(const double *kinv, const double *t, const double *e, size_t ld,
+                             size_t n, double c1, double c2, const double *x, size_t ldx, size_t q,
+                             double *rowsum, double *bx, double *kx, double out[2])
 {
-    gp__grad_impl(kinv, t, e, r, ld, n, c1, c2, x, ldx, q, rowsum, bx, kx, out);
+    gp__grad_impl(kinv, t, e, ld, n, c1, c2, x, ldx, q, rowsum, bx, kx, out);
 }
 
 #if GP__HAVE_AVX2
-GP__AVX2 static void gp__grad_avx2(const double *kinv, const double *t, const double *e,
-                                   const double *r, size_t ld, size_t n, double c1, double c2,
-                                   const double *x, size_t ldx, size_t q, double *rowsum,
-                                   double *bx, double *kx, double out[3])
+GP__AVX2 static void gp__grad_avx2(const double *kinv, const double *t, const double *e, size_t ld,
+                                   size_t n, double c1, double c2, const double *x, size_t ldx,
+                                   size_t q, double *rowsum, double *bx, double *kx, double out[2])
 {
-    gp__grad_impl(kinv, t, e, r, ld, n, c1, c2, x, ldx, q, rowsum, bx, kx, out);
+    gp__grad_impl(kinv, t, e, ld, n, c1, c2, x, ldx, q, rowsum, bx, kx, out);
 }
 #endif
 
-st_status gp_rbf_grad(const double *kinv, const double *t, const double *e, const double *r,
-                      size_t ld, size_t n, double c1, double c2, const double *x, size_t ldx,
-                      size_t q, double gamma, double *kx, double *scratch, double *gx, size_t ldgx,
-                      gp_grad_sums *sums)
+st_status gp_rbf_grad(const double *kinv, const double *t, const double *e, size_t ld, size_t n,
+                      double c1, double c2, const double *x, size_t ldx, size_t q, double gamma,
+                      double *kx, double *scratch, double *gx, size_t ldgx, gp_grad_sums *sums)
 {
     if (q > GP_QMAX)
         return ST_ERANGE;
@@ -387,25 +442,39 @@ st_status gp_rbf_grad(const double *kinv, const double *t, const double *e, cons
     memset(scratch, 0, n * (q + 1) * sizeof *scratch);
     if (kx)
         memset(kx, 0, n * q * sizeof *kx);
-    double out[3];
+    double out[2];
 #if GP__HAVE_AVX2
     if (gp__avx2())
-        gp__grad_avx2(kinv, t, e, r, ld, n, c1, c2, x, ldx, q, rowsum, bx, kx, out);
+        gp__grad_avx2(kinv, t, e, ld, n, c1, c2, x, ldx, q, rowsum, bx, kx, out);
     else
 #endif
-        gp__grad_generic(kinv, t, e, r, ld, n, c1, c2, x, ldx, q, rowsum, bx, kx, out);
+        gp__grad_generic(kinv, t, e, ld, n, c1, c2, x, ldx, q, rowsum, bx, kx, out);
     sums->sum_b = out[0];
-    sums->sum_ger = out[1];
-    sums->trace_g = out[2];
+    sums->trace_g = out[1];
 
-    /* gx += 2 gamma (B x - diag(B 1) x) */
-    double s = 2.0 * gamma;
+    /* v = B x - diag(B 1) x (off-diagonal B: the diagonal cancels); gx += 2 gamma v. With
+     * R_ij = |u_i - u_j|^2 for u = x - centre (any centre), sum_{i != j} B_ij R_ij =
+     * 2 sum_i (s_i |u_i|^2 - u_i . (B u)_i) = -2 sum_i u_i . v_i, since B u = B x - s centre.
+     * So sum_ger needs no distance matrix; the centre (the mean point) keeps the terms small. */
+    double centre[GP_QMAX];
+    for (size_t c = 0; c < q; c++) {
+        const double *xc = x + c * ldx;
+        double m = 0.0;
+        for (size_t i = 0; i < n; i++)
+            m += xc[i];
+        centre[c] = n ? m / (double)n : 0.0;
+    }
+    double s = 2.0 * gamma, ger = 0.0;
     for (size_t c = 0; c < q; c++) {
         const double *xc = x + c * ldx, *bc = bx + c * n;
         double *gc = gx + c * ldgx;
-        for (size_t i = 0; i < n; i++)
-            gc[i] += s * (bc[i] - rowsum[i] * xc[i]);
+        for (size_t i = 0; i < n; i++) {
+            double v = bc[i] - rowsum[i] * xc[i];
+            gc[i] += s * v;
+            ger += (xc[i] - centre[c]) * v;
+        }
     }
+    sums->sum_ger = -2.0 * ger;
     return ST_OK;
 }
 

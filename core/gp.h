@@ -41,17 +41,21 @@ void gp_sqdist_lower(const double *x, size_t ldx, size_t n, size_t q, double *r,
 void gp_rbf_lower(const double *r, size_t ldr, size_t n, double gamma, double amp, double *e,
                   size_t lde);
 
-/* Both at once, in one pass over the lower triangle: r (squared distances of the n points x)
- * and e = amp * exp(-gamma/2 r). r and e have leading dimension ld. */
-void gp_rbf_build(const double *x, size_t ldx, size_t n, size_t q, double gamma, double amp,
-                  double *r, double *e, size_t ld);
-
 /* Kernel matrices, lower triangle, from the RBF part e (amplitude included) built above:
  *   K_Y = e + I / beta
  *   K_X = e + a_lin x x^T + I / beta                                                    */
 void gp_fy_matrix(const double *e, size_t lde, size_t n, const gp_fy_hyp *h, double *k, size_t ldk);
 void gp_fx_matrix(const double *e, size_t lde, const double *x, size_t ldx, size_t n, size_t q,
                   const gp_fx_hyp *h, double *k, size_t ldk);
+
+/* From the n points x in one pass over the lower triangle: the RBF part e (amplitude
+ * included) and the kernel matrix k, bit for bit what gp_rbf_lower then gp_fy_matrix /
+ * gp_fx_matrix give (so that a jitter retry can refill k from e). e and k have leading
+ * dimension ld. */
+void gp_fy_build(const double *x, size_t ldx, size_t n, size_t q, const gp_fy_hyp *h, double *e,
+                 double *k, size_t ld);
+void gp_fx_build(const double *x, size_t ldx, size_t n, size_t q, const gp_fx_hyp *h, double *e,
+                 double *k, size_t ld);
 
 /* Sums over all i, j (both triangles) that the hyperparameter gradients need, for
  * G = dL/dK:
@@ -68,13 +72,13 @@ enum { GP_QMAX = 8 }; /* largest latent dimension the fused gradient pass suppor
  *   G = c1 * kinv - c2 * t        (lower triangles; the usual G = 1/2 (D K^-1 - A A^T))
  * formed on the fly in one pass over the lower triangle. With B = G o e,
  *   dL/dx |_rbf = 2 gamma (B x - diag(B 1) x)
- * is added into gx (n x q, leading dimension ldgx). kinv, t, e and r share the leading
- * dimension ld and are only read. When kx is not NULL it gets kinv x (n x q, leading
- * dimension n), from the same pass. scratch holds n (q + 1) doubles. */
-st_status gp_rbf_grad(const double *kinv, const double *t, const double *e, const double *r,
-                      size_t ld, size_t n, double c1, double c2, const double *x, size_t ldx,
-                      size_t q, double gamma, double *kx, double *scratch, double *gx, size_t ldgx,
-                      gp_grad_sums *sums);
+ * is added into gx (n x q, leading dimension ldgx); sum_ger comes from the same terms
+ * (-2 sum_i (x_i - centre) . (B x - diag(B 1) x)_i), so no distance matrix is read. kinv, t
+ * and e share the leading dimension ld and are only read. When kx is not NULL it gets
+ * kinv x (n x q, leading dimension n), from the same pass. scratch holds n (q + 1) doubles. */
+st_status gp_rbf_grad(const double *kinv, const double *t, const double *e, size_t ld, size_t n,
+                      double c1, double c2, const double *x, size_t ldx, size_t q, double gamma,
+                      double *kx, double *scratch, double *gx, size_t ldgx, gp_grad_sums *sums);
 
 /* Kernel vector of one query point xs (q entries) against n points x:
  *   k_i = amp exp(-gamma/2 |xs - x_i|^2) + a_lin xs.x_i    (a_lin = 0 for k_Y).   */

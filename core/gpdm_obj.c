@@ -28,7 +28,6 @@ enum { SIDE_NONE = 0, SIDE_FACTORED = 1, SIDE_INVERTED = 2 };
 typedef struct gpdm__half {
     size_t n;        /* points: n (pose half) or m (dynamics half) */
     size_t ntgt;     /* target columns: d or q */
-    double *r;       /* n x n lower: squared distances */
     double *e;       /* n x n lower: RBF part, amplitude included */
     double *k;       /* n x n lower: K, then L, then K^-1 */
     double *t;       /* n x n lower: A A^T, then G, then G o e */
@@ -80,7 +79,6 @@ static double gpdm__now(const gpdm_obj *o)
 
 static void gpdm__half_free(gpdm__half *h)
 {
-    free(h->r);
     free(h->e);
     free(h->k);
     free(h->t);
@@ -106,7 +104,6 @@ static int gpdm__half_alloc(gpdm__half *h, size_t n, size_t q, size_t ntgt, int 
 {
     h->n = n;
     h->ntgt = ntgt;
-    h->r = gpdm__alloc(n, n);
     h->e = gpdm__alloc(n, n);
     h->k = gpdm__alloc(n, n);
     h->t = gpdm__alloc(n, n);
@@ -117,8 +114,8 @@ static int gpdm__half_alloc(gpdm__half *h, size_t n, size_t q, size_t ntgt, int 
     h->gin = gpdm__alloc(n, q);
     h->scratch = gpdm__alloc(n, q + 1);
     h->quad = gpdm__alloc(ntgt, 1);
-    return h->r && h->e && h->k && h->t && h->xin && (h->tgt || !own_tgt) && h->z && h->zw &&
-           h->gin && h->scratch && h->quad;
+    return h->e && h->k && h->t && h->xin && (h->tgt || !own_tgt) && h->z && h->zw && h->gin &&
+           h->scratch && h->quad;
 }
 
 void gpdm_obj_destroy(gpdm_obj *o)
@@ -409,13 +406,13 @@ static st_status gpdm__factor(gpdm_obj *o, gpdm__half *h, int dyn)
         memcpy(h->xin, o->x, n * q * sizeof *h->xin);
     }
     if (dyn)
-        gp_rbf_build(h->xin, n, n, q, o->hyp.fx.gamma, o->hyp.fx.a_rbf, h->r, h->e, n);
+        gp_fx_build(h->xin, n, n, q, &o->hyp.fx, h->e, h->k, n);
     else
-        gp_rbf_build(h->xin, n, n, q, o->hyp.fy.gamma, 1.0, h->r, h->e, n);
+        gp_fy_build(h->xin, n, n, q, &o->hyp.fy, h->e, h->k, n);
     double t1 = gpdm__now(o);
     h->ts.kernel += t1 - t0;
-    gpdm__fill_ctx fc = {h, o, dyn};
-    st_status st = mat_chol_jitter(h->k, n, n, gpdm__fill, &fc, &h->jitter);
+    gpdm__fill_ctx fc = {h, o, dyn}; /* refills k from e before a jitter retry */
+    st_status st = mat_chol_jitter_filled(h->k, n, n, gpdm__fill, &fc, &h->jitter);
     h->ts.chol += gpdm__now(o) - t1;
     h->ts.evals_f++;
     if (st != ST_OK)
@@ -535,7 +532,7 @@ static st_status gpdm__half_grad(gpdm_obj *o, gpdm__half *h, int dyn)
     double gamma = dyn ? o->hyp.fx.gamma : o->hyp.fy.gamma;
     memset(h->gin, 0, n * q * sizeof *h->gin);
     /* the dynamics half also gets K^-1 X_in from the same pass (in zw) */
-    st = gp_rbf_grad(h->k, h->t, h->e, h->r, n, n, c1, c2, h->xin, n, q, gamma, dyn ? h->zw : NULL,
+    st = gp_rbf_grad(h->k, h->t, h->e, n, n, c1, c2, h->xin, n, q, gamma, dyn ? h->zw : NULL,
                      h->scratch, h->gin, n, &h->sums);
     if (st != ST_OK)
         return st;

@@ -26,11 +26,22 @@ st_status mat_chol_jitter(double *a, size_t n, size_t lda, mat_fill_fn fill, voi
 {
     MAT_INT(in, n);
     MAT_INT(ilda, lda);
+    (void)in;
+    (void)ilda;
+    if (n > 0)
+        fill(ctx, a, lda);
+    return mat_chol_jitter_filled(a, n, lda, fill, ctx, jitter_out);
+}
+
+st_status mat_chol_jitter_filled(double *a, size_t n, size_t lda, mat_fill_fn fill, void *ctx,
+                                 double *jitter_out)
+{
+    MAT_INT(in, n);
+    MAT_INT(ilda, lda);
     if (jitter_out)
         *jitter_out = 0.0;
     if (n == 0)
         return ST_OK;
-    fill(ctx, a, lda);
     double mean_diag = 0.0;
     for (size_t i = 0; i < n; i++)
         mean_diag += a[i + i * lda];

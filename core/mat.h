@@ -26,6 +26,11 @@ typedef void (*mat_fill_fn)(void *ctx, double *a, size_t lda);
 st_status mat_chol_jitter(double *a, size_t n, size_t lda, mat_fill_fn fill, void *ctx,
                           double *jitter_out);
 
+/* The same when a already holds K (lower triangle), e.g. written by the pass that built the
+ * kernel: fill() is called only to write K again before a jitter retry. */
+st_status mat_chol_jitter_filled(double *a, size_t n, size_t lda, mat_fill_fn fill, void *ctx,
+                                 double *jitter_out);
+
 /* Given the lower Cholesky factor L in a, overwrites its lower triangle with that of
  * K^-1 = L^-T L^-1 (what dpotri computes, with a faster triangular inverse); when full is
  * nonzero, also mirrors it into the upper triangle. */

@@ -44,6 +44,31 @@ static void test_kernel_matrices(void)
             CHECK_NEAR(kx[i + j * N], wx, 1e-14);
         }
     }
+    /* The one-pass builds give the same bits as the two steps (a jitter retry refills K from
+     * e with the two-step functions), for n a multiple of the vector width and not. */
+    const size_t sizes[2] = {N, 8};
+    for (int t = 0; t < 2; t++) {
+        size_t n = sizes[t];
+        double e1[N * N], k1[N * N], e2[N * N], k2[N * N];
+        gp_sqdist_lower(x, N, n, Q, e2, n);
+        gp_rbf_lower(e2, n, n, hy.gamma, 1.0, e2, n);
+        gp_fy_matrix(e2, n, n, &hy, k2, n);
+        gp_fy_build(x, N, n, Q, &hy, e1, k1, n);
+        int same = 1;
+        for (size_t j = 0; j < n; j++)
+            for (size_t i = j; i < n; i++)
+                same &= e1[i + j * n] == e2[i + j * n] && k1[i + j * n] == k2[i + j * n];
+        CHECK(same);
+        gp_sqdist_lower(x, N, n, Q, e2, n);
+        gp_rbf_lower(e2, n, n, hx.gamma, hx.a_rbf, e2, n);
+        gp_fx_matrix(e2, n, x, N, n, Q, &hx, k2, n);
+        gp_fx_build(x, N, n, Q, &hx, e1, k1, n);
+        same = 1;
+        for (size_t j = 0; j < n; j++)
+            for (size_t i = j; i < n; i++)
+                same &= e1[i + j * n] == e2[i + j * n] && k1[i + j * n] == k2[i + j * n];
+        CHECK(same);
+    }
 }
 
 /* phi(x, theta) = sum_ij G_ij K_X(x, theta)_ij for a fixed symmetric G: the kernel-gradient
@@ -69,7 +94,7 @@ static double phi(const double *x, const gp_fx_hyp *h, const double *g)
 
 static void test_kernel_gradient(void)
 {
-    double x[N * Q], g[N * N], pk[N * N], tt[N * N], r[N * N], e[N * N], gx[N * Q];
+    double x[N * Q], g[N * N], pk[N * N], tt[N * N], e[N * N], k[N * N], gx[N * Q];
     double scratch[N * (Q + 1)], kx[N * Q];
     points(x, 1.0);
     /* G = c1 pk - c2 tt, with pk and tt standing in for K^-1 and A A^T */
@@ -81,16 +106,7 @@ static void test_kernel_gradient(void)
             g[i + j * N] = c1 * pk[i + j * N] - c2 * tt[i + j * N];
         }
     gp_fx_hyp h = {0.4, 0.6, 0.8, 50.0};
-    gp_rbf_build(x, N, N, Q, h.gamma, h.a_rbf, r, e, N);
-    /* the same as the two-step build */
-    double r2[N * N], e2[N * N];
-    gp_sqdist_lower(x, N, N, Q, r2, N);
-    gp_rbf_lower(r2, N, N, h.gamma, h.a_rbf, e2, N);
-    for (int j = 0; j < N; j++)
-        for (int i = j; i < N; i++) {
-            CHECK(r[i + j * N] == r2[i + j * N]);
-            CHECK(e[i + j * N] == e2[i + j * N]);
-        }
+    gp_fx_build(x, N, N, Q, &h, e, k, N);
     /* The linear part's latent gradient is 2 a_lin G x (added by the caller, as gpdm does). */
     double gsym[N * N];
     memcpy(gsym, g, sizeof gsym);
@@ -105,9 +121,8 @@ static void test_kernel_gradient(void)
             sum_gxx += x[i + c * N] * s;
         }
     gp_grad_sums sums;
-    CHECK_EQ_INT(
-        gp_rbf_grad(pk, tt, e, r, N, N, c1, c2, x, N, Q, h.gamma, kx, scratch, gx, N, &sums),
-        ST_OK);
+    CHECK_EQ_INT(gp_rbf_grad(pk, tt, e, N, N, c1, c2, x, N, Q, h.gamma, kx, scratch, gx, N, &sums),
+                 ST_OK);
     /* kx = pk x with pk symmetric (lower triangle given) */
     for (int i = 0; i < N; i++)
         for (int c = 0; c < Q; c++) {
@@ -136,6 +151,19 @@ static void test_kernel_gradient(void)
     hp.gamma += eps;
     hm.gamma -= eps;
     CHECK_NEAR(-0.5 * sums.sum_ger, (phi(x, &hp, g) - phi(x, &hm, g)) / (2 * eps), 1e-7);
+    /* sum_ger is formed from the gradient terms, not from distances: it must not lose
+     * accuracy when the points sit far from the origin (R and e do not change). */
+    {
+        double xs[N * Q], gxs[N * Q] = {0}, kxs[N * Q];
+        gp_grad_sums ss;
+        for (int i = 0; i < N * Q; i++)
+            xs[i] = x[i] + 40.0;
+        CHECK_EQ_INT(
+            gp_rbf_grad(pk, tt, e, N, N, c1, c2, xs, N, Q, h.gamma, kxs, scratch, gxs, N, &ss),
+            ST_OK);
+        CHECK_NEAR(ss.sum_ger, sums.sum_ger, 1e-10 * fmax(1.0, fabs(sums.sum_ger)));
+        CHECK(ss.sum_b == sums.sum_b && ss.trace_g == sums.trace_g);
+    }
     hp = hm = h;
     hp.beta += eps;
     hm.beta -= eps;
@@ -161,10 +189,12 @@ static void test_exp(void)
     CHECK(gp_exp(-INFINITY) == 0.0);
     /* The vector path (long rows) and the scalar tail give the same bits. */
     enum { M = 13 };
-    double x[M], r[M * M], e[M * M];
+    double x[M], r[M * M], e[M * M], k[M * M];
     for (int i = 0; i < M; i++)
         x[i] = 0.37 * i - 2.0;
-    gp_rbf_build(x, M, M, 1, 0.9, 1.0, r, e, M);
+    gp_sqdist_lower(x, M, M, 1, r, M);
+    gp_fy_hyp hy = {0.9, 1.0};
+    gp_fy_build(x, M, M, 1, &hy, e, k, M);
     for (int j = 0; j < M; j++)
         for (int i = j; i < M; i++)
             CHECK(e[i + j * M] == gp_exp(-0.45 * r[i + j * M]));

@@ -147,6 +147,31 @@ static void test_jitter_retry(void)
     src.calls = 0;
     CHECK_EQ_INT(mat_chol_jitter(a, M, M, fill_from, &src, &jitter), ST_ENUMERIC);
     CHECK_EQ_INT(src.calls, 6);
+
+    /* Already filled: fill is only called for the retries, and the result is the same. */
+    for (int i = 0; i < M * M; i++)
+        k[i] = 1.0;
+    double b[M * M];
+    src.calls = 0;
+    CHECK_EQ_INT(mat_chol_jitter(a, M, M, fill_from, &src, &jitter), ST_OK);
+    int with_fill = src.calls;
+    fill_from(&src, b, M);
+    src.calls = 0;
+    double jitter2 = 0.0;
+    CHECK_EQ_INT(mat_chol_jitter_filled(b, M, M, fill_from, &src, &jitter2), ST_OK);
+    CHECK_EQ_INT(src.calls, with_fill - 1);
+    CHECK(jitter2 == jitter);
+    int same = 1;
+    for (int j = 0; j < M; j++)
+        for (int i = j; i < M; i++)
+            same &= a[i + j * M] == b[i + j * M];
+    CHECK(same);
+    spd(k, M, 0.5); /* positive definite: no fill call at all */
+    fill_from(&src, b, M);
+    src.calls = 0;
+    CHECK_EQ_INT(mat_chol_jitter_filled(b, M, M, fill_from, &src, &jitter2), ST_OK);
+    CHECK_EQ_INT(src.calls, 0);
+    CHECK(jitter2 == 0.0);
 }
 
 static void test_blas_wrappers(void)
