@@ -337,6 +337,13 @@ static int bench_train(int argc, char **argv)
                cpu, 1e3 * cpu / it, cpu / wall, bench_loadavg(lbuf, sizeof lbuf));
         printf("  %d objective values, %d gradients (%.2f and %.2f per iteration), %d accepted\n",
                rep.nf, rep.ng, (double)rep.nf / it, (double)rep.ng / it, rep.accepted);
+        /* What the run would take on two otherwise idle cores: the serial rest (process CPU
+         * outside the halves' jobs) plus, per dispatch, the longer of the two jobs. */
+        double serial = cpu - s->jobs, idle = serial + s->critical;
+        printf("  %ld dispatches of the two halves (%.2f per iteration); critical path %.2f s + "
+               "serial %.2f s: about %.2f s (%.2f ms per iteration) on 2 idle cores\n",
+               s->dispatches, (double)s->dispatches / it, s->critical, serial, idle,
+               1e3 * idle / it);
         printf("  CPU time in the objective: %.2f s (pose half %.2f s, dynamics half %.2f s)\n",
                work, s->work_y, s->work_x);
         printf("    Cholesky (dpotrf)              %6.2f s  %5.1f%%\n", s->chol,

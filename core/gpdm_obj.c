@@ -44,6 +44,7 @@ typedef struct gpdm__half {
     gp_grad_sums sums;
     double sum_gxx; /* dynamics half: sum G o (X_in X_in^T) */
     gpdm_time_stats ts;
+    double job_time; /* of the last dispatch */
     st_status status;
 } gpdm__half;
 
@@ -68,8 +69,10 @@ struct gpdm_obj {
     void *clock_ctx;
     /* what the current evaluation asks of the halves */
     int want_f, want_g;
-    int spec;     /* want_g only because of prefetch: a failure there is not this call's */
-    int prefetch; /* value-only calls also prepare the gradient (gpdm_obj_set_prefetch) */
+    int spec;              /* want_g only because of prefetch: a failure there is not this call's */
+    int prefetch;          /* value-only calls also prepare the gradient (gpdm_obj_set_prefetch) */
+    double critical, jobs; /* gpdm_time_stats */
+    long dispatches;
 };
 
 static double gpdm__now(const gpdm_obj *o)
@@ -249,6 +252,9 @@ void gpdm_obj_get_stats(const gpdm_obj *o, gpdm_time_stats *out)
     out->other = a->other + b->other;
     out->work_y = a->kernel + a->chol + a->inverse + a->blas + a->other;
     out->work_x = b->kernel + b->chol + b->inverse + b->blas + b->other;
+    out->jobs = o->jobs;
+    out->critical = o->critical;
+    out->dispatches = o->dispatches;
     out->evals_f = a->evals_f + b->evals_f;
     out->evals_g = a->evals_g + b->evals_g;
 }
@@ -257,6 +263,8 @@ void gpdm_obj_reset_stats(gpdm_obj *o)
 {
     memset(&o->hy.ts, 0, sizeof o->hy.ts);
     memset(&o->hx.ts, 0, sizeof o->hx.ts);
+    o->critical = o->jobs = 0.0;
+    o->dispatches = 0;
 }
 
 size_t gpdm_obj_nparams(const gpdm_obj *o)
@@ -610,16 +618,21 @@ static int gpdm__half_ready(const gpdm_obj *o, const gpdm__half *h)
     return h->state != SIDE_NONE && (!o->want_f || h->have_quad) && (!o->want_g || h->have_grad);
 }
 
+/* Each job times itself with the clock of the thread that runs it. */
 static void gpdm__job_y(void *arg)
 {
     gpdm_obj *o = arg;
+    double t0 = gpdm__now(o);
     o->hy.status = gpdm__half_run(o, &o->hy, 0);
+    o->hy.job_time = gpdm__now(o) - t0;
 }
 
 static void gpdm__job_x(void *arg)
 {
     gpdm_obj *o = arg;
+    double t0 = gpdm__now(o);
     o->hx.status = gpdm__half_run(o, &o->hx, 1);
+    o->hx.job_time = gpdm__now(o) - t0;
 }
 
 /* Brings both halves to what want_f / want_g need at p. */
@@ -651,6 +664,9 @@ static st_status gpdm__prepare(gpdm_obj *o, const double *p, int want_f, int wan
         gpdm__job_y(o);
         gpdm__job_x(o);
     }
+    o->critical += fmax(o->hy.job_time, o->hx.job_time);
+    o->jobs += o->hy.job_time + o->hx.job_time;
+    o->dispatches++;
     st_status st = o->hy.status != ST_OK ? o->hy.status : o->hx.status;
     if (st != ST_OK) {
         /* A failed half leaves no usable state. */

@@ -71,15 +71,19 @@ typedef double (*gpdm_clock_fn)(void *ctx);
 /* Time spent per kind of work, summed over both kernels (so it can exceed wall time when the
  * two halves run in parallel). Filled only when a clock was given. */
 typedef struct gpdm_time_stats {
-    double kernel;  /* distances, exps, kernel matrix fill */
-    double chol;    /* dpotrf (with any jitter retries) */
-    double inverse; /* dpotri */
-    double blas;    /* dtrsm, dsymm, dsyrk */
-    double other;   /* fused gradient loops, gathers, scatters */
-    double work_y;  /* the five above, pose half (K_Y) only */
-    double work_x;  /* the five above, dynamics half (K_X) only */
-    long evals_f;   /* kernel halves that needed a new factorisation */
-    long evals_g;   /* kernel halves that needed a new inverse */
+    double kernel;   /* distances, exps, kernel matrix fill */
+    double chol;     /* dpotrf (with any jitter retries) */
+    double inverse;  /* dpotri */
+    double blas;     /* dtrsm, dsymm, dsyrk */
+    double other;    /* fused gradient loops, gathers, scatters */
+    double work_y;   /* the five above, pose half (K_Y) only */
+    double work_x;   /* the five above, dynamics half (K_X) only */
+    double jobs;     /* both halves' jobs, in full (the above plus bookkeeping) */
+    double critical; /* per dispatch the longer of the two jobs, summed: the objective's wall
+                        time when the halves run in parallel on otherwise idle cores */
+    long dispatches; /* times the two halves were run */
+    long evals_f;    /* kernel halves that needed a new factorisation */
+    long evals_g;    /* kernel halves that needed a new inverse */
 } gpdm_time_stats;
 
 typedef struct gpdm_obj gpdm_obj;
