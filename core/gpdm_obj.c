@@ -7,7 +7,9 @@
  *
  * Cache: a half keeps its state for the last p it saw. FACTORED means its buffer k holds the
  * Cholesky factor; INVERTED means k holds K^-1 (lower triangle) and z holds K^-1 * targets.
- * The value needs FACTORED or better; the gradient needs INVERTED.
+ * The value needs FACTORED or better; the gradient needs INVERTED. have_grad says the half's
+ * gradient (gin, sums, its share of the latent gradient) is ready for the current p and w.
+ * When both halves already have what a call asks for, nothing is dispatched.
  */
 #include "gpdm_obj.h"
 
@@ -26,7 +28,6 @@ enum { SIDE_NONE = 0, SIDE_FACTORED = 1, SIDE_INVERTED = 2 };
 typedef struct gpdm__half {
     size_t n;        /* points: n (pose half) or m (dynamics half) */
     size_t ntgt;     /* target columns: d or q */
-    double *r;       /* n x n lower: squared distances */
     double *e;       /* n x n lower: RBF part, amplitude included */
     double *k;       /* n x n lower: K, then L, then K^-1 */
     double *t;       /* n x n lower: A A^T, then G, then G o e */
@@ -37,12 +38,13 @@ typedef struct gpdm__half {
     double *gin;     /* n x q: dL/d(inputs) from this half's kernel */
     double *scratch; /* n (q + 1): the gradient pass */
     double *quad;    /* ntgt: target_k^T K^-1 target_k */
-    int state, have_quad;
+    int state, have_quad, have_grad;
     int z_half; /* z holds L^-1 targets (FACTORED state, after the value) */
     double logdet, jitter;
     gp_grad_sums sums;
     double sum_gxx; /* dynamics half: sum G o (X_in X_in^T) */
     gpdm_time_stats ts;
+    double job_time; /* of the last dispatch */
     st_status status;
 } gpdm__half;
 
@@ -67,6 +69,10 @@ struct gpdm_obj {
     void *clock_ctx;
     /* what the current evaluation asks of the halves */
     int want_f, want_g;
+    int spec;              /* want_g only because of prefetch: a failure there is not this call's */
+    int prefetch;          /* value-only calls also prepare the gradient (gpdm_obj_set_prefetch) */
+    double critical, jobs; /* gpdm_time_stats */
+    long dispatches;
 };
 
 static double gpdm__now(const gpdm_obj *o)
@@ -76,7 +82,6 @@ static double gpdm__now(const gpdm_obj *o)
 
 static void gpdm__half_free(gpdm__half *h)
 {
-    free(h->r);
     free(h->e);
     free(h->k);
     free(h->t);
@@ -102,7 +107,6 @@ static int gpdm__half_alloc(gpdm__half *h, size_t n, size_t q, size_t ntgt, int 
 {
     h->n = n;
     h->ntgt = ntgt;
-    h->r = gpdm__alloc(n, n);
     h->e = gpdm__alloc(n, n);
     h->k = gpdm__alloc(n, n);
     h->t = gpdm__alloc(n, n);
@@ -113,8 +117,8 @@ static int gpdm__half_alloc(gpdm__half *h, size_t n, size_t q, size_t ntgt, int 
     h->gin = gpdm__alloc(n, q);
     h->scratch = gpdm__alloc(n, q + 1);
     h->quad = gpdm__alloc(ntgt, 1);
-    return h->r && h->e && h->k && h->t && h->xin && (h->tgt || !own_tgt) && h->z && h->zw &&
-           h->gin && h->scratch && h->quad;
+    return h->e && h->k && h->t && h->xin && (h->tgt || !own_tgt) && h->z && h->zw && h->gin &&
+           h->scratch && h->quad;
 }
 
 void gpdm_obj_destroy(gpdm_obj *o)
@@ -227,6 +231,11 @@ void gpdm_obj_set_exec(gpdm_obj *o, const gpdm_exec *ex)
         o->exec = *ex;
 }
 
+void gpdm_obj_set_prefetch(gpdm_obj *o, int on)
+{
+    o->prefetch = on != 0;
+}
+
 void gpdm_obj_set_clock(gpdm_obj *o, gpdm_clock_fn now_fn, void *ctx)
 {
     o->now_fn = now_fn;
@@ -241,6 +250,11 @@ void gpdm_obj_get_stats(const gpdm_obj *o, gpdm_time_stats *out)
     out->inverse = a->inverse + b->inverse;
     out->blas = a->blas + b->blas;
     out->other = a->other + b->other;
+    out->work_y = a->kernel + a->chol + a->inverse + a->blas + a->other;
+    out->work_x = b->kernel + b->chol + b->inverse + b->blas + b->other;
+    out->jobs = o->jobs;
+    out->critical = o->critical;
+    out->dispatches = o->dispatches;
     out->evals_f = a->evals_f + b->evals_f;
     out->evals_g = a->evals_g + b->evals_g;
 }
@@ -249,6 +263,8 @@ void gpdm_obj_reset_stats(gpdm_obj *o)
 {
     memset(&o->hy.ts, 0, sizeof o->hy.ts);
     memset(&o->hx.ts, 0, sizeof o->hx.ts);
+    o->critical = o->jobs = 0.0;
+    o->dispatches = 0;
 }
 
 size_t gpdm_obj_nparams(const gpdm_obj *o)
@@ -338,6 +354,7 @@ st_status gpdm_obj_set_w(gpdm_obj *o, const double *w)
             return ST_EINVAL;
     }
     memcpy(o->w, w, o->d * sizeof *w);
+    o->hy.have_grad = 0; /* G_Y depends on w */
     return ST_OK;
 }
 
@@ -359,6 +376,7 @@ void gpdm_obj_invalidate(gpdm_obj *o)
     o->key_valid = 0;
     o->hy.state = o->hx.state = SIDE_NONE;
     o->hy.have_quad = o->hx.have_quad = 0;
+    o->hy.have_grad = o->hx.have_grad = 0;
 }
 
 /* ---- the two halves ------------------------------------------------------------------- */
@@ -396,13 +414,13 @@ static st_status gpdm__factor(gpdm_obj *o, gpdm__half *h, int dyn)
         memcpy(h->xin, o->x, n * q * sizeof *h->xin);
     }
     if (dyn)
-        gp_rbf_build(h->xin, n, n, q, o->hyp.fx.gamma, o->hyp.fx.a_rbf, h->r, h->e, n);
+        gp_fx_build(h->xin, n, n, q, &o->hyp.fx, h->e, h->k, n);
     else
-        gp_rbf_build(h->xin, n, n, q, o->hyp.fy.gamma, 1.0, h->r, h->e, n);
+        gp_fy_build(h->xin, n, n, q, &o->hyp.fy, h->e, h->k, n);
     double t1 = gpdm__now(o);
     h->ts.kernel += t1 - t0;
-    gpdm__fill_ctx fc = {h, o, dyn};
-    st_status st = mat_chol_jitter(h->k, n, n, gpdm__fill, &fc, &h->jitter);
+    gpdm__fill_ctx fc = {h, o, dyn}; /* refills k from e before a jitter retry */
+    st_status st = mat_chol_jitter_filled(h->k, n, n, gpdm__fill, &fc, &h->jitter);
     h->ts.chol += gpdm__now(o) - t1;
     h->ts.evals_f++;
     if (st != ST_OK)
@@ -412,6 +430,7 @@ static st_status gpdm__factor(gpdm_obj *o, gpdm__half *h, int dyn)
         return ST_ENUMERIC;
     h->state = SIDE_FACTORED;
     h->have_quad = 0;
+    h->have_grad = 0;
     h->z_half = 0;
     return ST_OK;
 }
@@ -487,19 +506,14 @@ static st_status gpdm__invert(gpdm_obj *o, gpdm__half *h)
     return ST_OK;
 }
 
-static st_status gpdm__half_run(gpdm_obj *o, gpdm__half *h, int dyn)
+/* This half's gradient at the current point: K^-1, G and the fused pass. */
+static st_status gpdm__half_grad(gpdm_obj *o, gpdm__half *h, int dyn)
 {
     st_status st;
-    if (h->state == SIDE_NONE && (st = gpdm__factor(o, h, dyn)) != ST_OK)
+    if (h->state != SIDE_INVERTED && (st = gpdm__invert(o, h)) != ST_OK)
         return st;
-    if (o->want_f && !h->have_quad && h->state == SIDE_FACTORED && (st = gpdm__quad(o, h)) != ST_OK)
+    if (!h->have_quad && (st = gpdm__quad(o, h)) != ST_OK)
         return st;
-    if (o->want_g && h->state != SIDE_INVERTED && (st = gpdm__invert(o, h)) != ST_OK)
-        return st;
-    if ((o->want_f || o->want_g) && !h->have_quad && (st = gpdm__quad(o, h)) != ST_OK)
-        return st;
-    if (!o->want_g)
-        return ST_OK;
 
     size_t n = h->n, q = o->q;
     double t0 = gpdm__now(o), c1, c2;
@@ -526,7 +540,7 @@ static st_status gpdm__half_run(gpdm_obj *o, gpdm__half *h, int dyn)
     double gamma = dyn ? o->hyp.fx.gamma : o->hyp.fy.gamma;
     memset(h->gin, 0, n * q * sizeof *h->gin);
     /* the dynamics half also gets K^-1 X_in from the same pass (in zw) */
-    st = gp_rbf_grad(h->k, h->t, h->e, h->r, n, n, c1, c2, h->xin, n, q, gamma, dyn ? h->zw : NULL,
+    st = gp_rbf_grad(h->k, h->t, h->e, n, n, c1, c2, h->xin, n, q, gamma, dyn ? h->zw : NULL,
                      h->scratch, h->gin, n, &h->sums);
     if (st != ST_OK)
         return st;
@@ -574,19 +588,51 @@ static st_status gpdm__half_run(gpdm_obj *o, gpdm__half *h, int dyn)
         }
     }
     h->ts.other += gpdm__now(o) - t0;
+    h->have_grad = 1;
     return ST_OK;
 }
 
+static st_status gpdm__half_run(gpdm_obj *o, gpdm__half *h, int dyn)
+{
+    st_status st;
+    if (h->state == SIDE_NONE && (st = gpdm__factor(o, h, dyn)) != ST_OK)
+        return st;
+    if (o->want_f && !h->have_quad && h->state == SIDE_FACTORED && (st = gpdm__quad(o, h)) != ST_OK)
+        return st;
+    if (!o->want_g || h->have_grad)
+        return ST_OK;
+    st = gpdm__half_grad(o, h, dyn);
+    if (st != ST_OK && o->spec) {
+        /* Only prefetched: the value stands. k may be half inverted, so start over when the
+         * gradient is asked for, which then reports the failure. */
+        h->state = SIDE_NONE;
+        h->have_grad = 0;
+        return ST_OK;
+    }
+    return st;
+}
+
+/* Whether h already has what the current call asks for. */
+static int gpdm__half_ready(const gpdm_obj *o, const gpdm__half *h)
+{
+    return h->state != SIDE_NONE && (!o->want_f || h->have_quad) && (!o->want_g || h->have_grad);
+}
+
+/* Each job times itself with the clock of the thread that runs it. */
 static void gpdm__job_y(void *arg)
 {
     gpdm_obj *o = arg;
+    double t0 = gpdm__now(o);
     o->hy.status = gpdm__half_run(o, &o->hy, 0);
+    o->hy.job_time = gpdm__now(o) - t0;
 }
 
 static void gpdm__job_x(void *arg)
 {
     gpdm_obj *o = arg;
+    double t0 = gpdm__now(o);
     o->hx.status = gpdm__half_run(o, &o->hx, 1);
+    o->hx.job_time = gpdm__now(o) - t0;
 }
 
 /* Brings both halves to what want_f / want_g need at p. */
@@ -605,15 +651,22 @@ static st_status gpdm__prepare(gpdm_obj *o, const double *p, int want_f, int wan
         o->key_valid = 1;
         o->hy.state = o->hx.state = SIDE_NONE;
         o->hy.have_quad = o->hx.have_quad = 0;
+        o->hy.have_grad = o->hx.have_grad = 0;
     }
     o->want_f = want_f;
-    o->want_g = want_g;
+    o->want_g = want_g || (want_f && o->prefetch);
+    o->spec = !want_g && o->want_g;
+    if (gpdm__half_ready(o, &o->hy) && gpdm__half_ready(o, &o->hx))
+        return ST_OK;
     if (o->have_exec)
         o->exec.run2(o->exec.ctx, gpdm__job_y, o, gpdm__job_x, o);
     else {
         gpdm__job_y(o);
         gpdm__job_x(o);
     }
+    o->critical += fmax(o->hy.job_time, o->hx.job_time);
+    o->jobs += o->hy.job_time + o->hx.job_time;
+    o->dispatches++;
     st_status st = o->hy.status != ST_OK ? o->hy.status : o->hx.status;
     if (st != ST_OK) {
         /* A failed half leaves no usable state. */
@@ -717,5 +770,6 @@ st_status gpdm_obj_update_w(gpdm_obj *o, const double *p)
             return ST_ENUMERIC;
         o->w[k] = sqrt(n / den);
     }
+    o->hy.have_grad = 0; /* G_Y depends on w */
     return ST_OK;
 }

@@ -71,13 +71,19 @@ typedef double (*gpdm_clock_fn)(void *ctx);
 /* Time spent per kind of work, summed over both kernels (so it can exceed wall time when the
  * two halves run in parallel). Filled only when a clock was given. */
 typedef struct gpdm_time_stats {
-    double kernel;  /* distances, exps, kernel matrix fill */
-    double chol;    /* dpotrf (with any jitter retries) */
-    double inverse; /* dpotri */
-    double blas;    /* dtrsm, dsymm, dsyrk */
-    double other;   /* fused gradient loops, gathers, scatters */
-    long evals_f;   /* kernel halves that needed a new factorisation */
-    long evals_g;   /* kernel halves that needed a new inverse */
+    double kernel;   /* distances, exps, kernel matrix fill */
+    double chol;     /* dpotrf (with any jitter retries) */
+    double inverse;  /* dpotri */
+    double blas;     /* dtrsm, dsymm, dsyrk */
+    double other;    /* fused gradient loops, gathers, scatters */
+    double work_y;   /* the five above, pose half (K_Y) only */
+    double work_x;   /* the five above, dynamics half (K_X) only */
+    double jobs;     /* both halves' jobs, in full (the above plus bookkeeping) */
+    double critical; /* per dispatch the longer of the two jobs, summed: the objective's wall
+                        time when the halves run in parallel on otherwise idle cores */
+    long dispatches; /* times the two halves were run */
+    long evals_f;    /* kernel halves that needed a new factorisation */
+    long evals_g;    /* kernel halves that needed a new inverse */
 } gpdm_time_stats;
 
 typedef struct gpdm_obj gpdm_obj;
@@ -101,6 +107,13 @@ void gpdm_obj_destroy(gpdm_obj *o);
  * executor struct is copied. */
 void gpdm_obj_set_exec(gpdm_obj *o, const gpdm_exec *ex);
 void gpdm_obj_set_clock(gpdm_obj *o, gpdm_clock_fn now_fn, void *ctx);
+/* Prefetch (off by default): a call asking only for the value also computes and keeps the
+ * gradient at that point. SCG asks for the gradient at almost every trial point it has just
+ * valued (it accepts about 99% of them on our data); with prefetch the two halves are
+ * dispatched once per point instead of twice, and the gradient call finds the result ready.
+ * Values and gradients are the same bits either way; a rejected trial costs an unneeded
+ * inverse. A failure in the prefetched part does not fail the value call. */
+void gpdm_obj_set_prefetch(gpdm_obj *o, int on);
 void gpdm_obj_get_stats(const gpdm_obj *o, gpdm_time_stats *out);
 void gpdm_obj_reset_stats(gpdm_obj *o);
 
