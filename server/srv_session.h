@@ -60,9 +60,10 @@ typedef struct srv_session {
     struct srv_session *prev, *next; /* srv->sessions, while listed */
     struct lws *wsi;                 /* NULL once the connection closed */
     int listed, counted_ip, on_worker;
-    int closing;      /* a bye is queued: no more frames, ignore input */
-    int close_now;    /* the bye went out: close at the next writeable */
-    int close_reason; /* proto_bye, valid when closing */
+    int closing;            /* a bye is queued: no more frames, ignore input */
+    int close_now;          /* the bye went out: close at the next writeable */
+    uint64_t close_sent_ns; /* our close frame went out (half-closed); 0 = not yet */
+    int close_reason;       /* proto_bye, valid when closing */
     srv_outmsg outq[SRV_OUTQ];
     int oq_head, oq_len;
     unsigned char *rx; /* reassembly of one client message */

@@ -6,6 +6,7 @@
 #include <stdio.h>
 #include <stdlib.h>
 #include <string.h>
+#include <sys/socket.h>
 #include <time.h>
 
 #include "proto_version.h"
@@ -19,6 +20,12 @@ enum {
 };
 
 enum { RATE_BAD_WINDOWS = 3 }; /* seconds in a row over the message rate: bye */
+
+/* How long a half-closed connection waits for the client's close reply. */
+static const uint64_t CLOSE_WAIT_NS = 2000000000ull;
+/* lws 4.1.6's LWS_WRITE_CLOSE, private there (lib/roles/ws/private-lib-roles-ws.h): a close
+ * frame written like any other frame, with no change to lws' connection state. */
+#define SRV_LWS_WRITE_CLOSE ((enum lws_write_protocol)4)
 
 typedef struct ws_pss {
     srv_session *s;
@@ -471,11 +478,25 @@ static int on_writeable(srv_server *srv, struct lws *wsi, srv_session *s)
     if (!s)
         return -1;
     if (s->close_now) {
+        /* lws 4.1.6 closes the socket right after its own close frame (lws_close_reason and
+         * -1), and a client that is still sending then gets a TCP reset, which can destroy
+         * the bye and the close frame before the client reads them. So: our close frame,
+         * then a half-close, and the client's close reply (or CLOSE_WAIT_NS) ends it. */
+        if (s->close_sent_ns)
+            return srv_clock_ns() - s->close_sent_ns >= CLOSE_WAIT_NS ? -1 : 0;
         proto_bye b = (proto_bye)s->close_reason;
         const char *why = proto_bye_name(b);
-        lws_close_reason(wsi, (enum lws_close_status)proto_bye_close_code(b), (unsigned char *)why,
-                         strlen(why));
-        return -1;
+        unsigned char cf[LWS_PRE + 2 + 32];
+        size_t n = strlen(why) < 32 ? strlen(why) : 32;
+        int code = proto_bye_close_code(b);
+        cf[LWS_PRE] = (unsigned char)(code >> 8);
+        cf[LWS_PRE + 1] = (unsigned char)(code & 0xff);
+        memcpy(cf + LWS_PRE + 2, why, n);
+        if (lws_write(wsi, cf + LWS_PRE, 2 + n, SRV_LWS_WRITE_CLOSE) < (int)(2 + n))
+            return -1;
+        shutdown(lws_get_socket_fd(wsi), SHUT_WR);
+        s->close_sent_ns = srv_clock_ns();
+        return 0;
     }
     if (s->oq_len) {
         srv_outmsg m = s->outq[s->oq_head];
@@ -590,6 +611,8 @@ static void housekeeping(lws_sorted_usec_list_t *sul)
     srv_session *next;
     for (srv_session *s = srv->sessions; s; s = next) {
         next = s->next;
+        if (s->close_sent_ns && s->wsi && now - s->close_sent_ns >= CLOSE_WAIT_NS)
+            lws_callback_on_writable(s->wsi); /* no close reply in time: hang up */
         if (s->closing)
             continue;
         uint64_t lag = lag_ns(s, now);

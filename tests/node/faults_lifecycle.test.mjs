@@ -59,7 +59,7 @@ test('a storm of 1000 connect/close cycles: memory and descriptors return to bas
 });
 
 test('SIGTERM under load: every client gets bye and close 1001, exit 0 within a second', async () => {
-  const srv = await startServer(['--drain-ms', '800']);
+  const srv = await startServer(['--drain-ms', '800', '--verbose']);
   let exited = false;
   try {
     const clients = await Promise.all(Array.from({ length: 60 }, () => connectPose(srv.url)));
@@ -98,8 +98,11 @@ test('SIGTERM under load: every client gets bye and close 1001, exit 0 within a 
     assert.equal(r.code, 0, srv.stderr());
     assert.equal(r.signal, null);
     perfOk(exitMs < 1000, `exit took ${fmt(exitMs, 0)} ms`);
+    const odd = clients.filter((c) => c.closed?.code !== 1001);
+    const why = odd.map((c) => `close ${c.closed?.code} after ${c.frames} frames, bye ${JSON.stringify(c.byType('bye').map((b) => b.reason))}, session ${c.hello?.session}`);
+    const log = srv.stderr().split('\n').filter((l) => odd.some((c) => l.includes(c.hello?.session))).join('\n');
     for (const c of clients) {
-      assert.equal(c.closed?.code, 1001, `a client saw close ${c.closed?.code}`);
+      assert.equal(c.closed?.code, 1001, `a client saw close ${c.closed?.code}: ${why.join('; ')}\n${log}`);
       assert.deepEqual(c.byType('bye').map((b) => [b.reason, b.code]), [['shutdown', 1001]]);
     }
     // Connections that raced the signal either were told (1001) or never opened; none hang.
