@@ -121,19 +121,19 @@ int srv_http_callback(struct lws *wsi, enum lws_callback_reasons reason, void *u
     srv_server *srv = srv_from_wsi(wsi);
     switch (reason) {
     case LWS_CALLBACK_HTTP_CONFIRM_UPGRADE:
-        /* Refuse here, while an HTTP answer is still possible: 403 (PROTOCOL.md 1). Later
+        /* Refuse here, while an HTTP answer is still possible (PROTOCOL.md 1). Later
          * refusals make lws hang up without a response, which a proxy in front counts as a
          * failed replica and takes out of its pool. */
         if (!srv || !in || strcmp((const char *)in, "websocket") != 0)
             break;
         if (!offers_pose(wsi)) {
             atomic_fetch_add(&srv->metrics.handshakes_rejected[SRV_REJECT_SUBPROTOCOL], 1);
-        } else if (!srv_ws_refuse_handshake(srv, wsi)) {
-            return 0;
+            lws_return_http_status(wsi, HTTP_STATUS_BAD_REQUEST,
+                                   "Sec-WebSocket-Protocol: pose.v1 is required");
+            return 1;
         }
-        if (lws_return_http_status(wsi, HTTP_STATUS_FORBIDDEN, NULL))
-            return -1;
-        return 1;
+        /* Path (404) and Origin (403) checks answer with their own status. */
+        return srv_ws_refuse_handshake(srv, wsi) ? 1 : 0;
     case LWS_CALLBACK_FILTER_PROTOCOL_CONNECTION:
         /* A WebSocket upgrade without Sec-WebSocket-Protocol lands here: refuse it. */
         if (srv)

@@ -177,17 +177,17 @@ test('oversize messages get too_large and are discarded without buffering them',
 test('handshakes the daemon refuses never become sessions', async () => {
   await withServer([], async (srv) => {
     const refused = [
-      ['no subprotocol', { protocol: null }],
-      ['unknown subprotocol only', { protocol: 'pose.v2' }],
-      ['foreign Origin', { extraHeaders: 'Origin: http://evil.example\r\n' }],
-      ['another path', { path: '/other' }],
+      ['no subprotocol', { protocol: null }, 400],
+      ['unknown subprotocol only', { protocol: 'pose.v2' }, 400],
+      ['foreign Origin', { extraHeaders: 'Origin: http://evil.example\r\n' }, 403],
+      ['another path', { path: '/other' }, 404],
     ];
-    for (const [name, opts] of refused) {
+    for (const [name, opts, status] of refused) {
       const r = new RawWs(srv.port, opts);
       const res = await r.upgradedP.then(() => 'upgraded', (e) => e.message);
       r.destroy();
-      // PROTOCOL.md 1: HTTP 403, no 101 (an answer, not a hang-up: see srv_http.c).
-      assert.equal(res, 'HTTP 403', `${name}: ${res}`);
+      // PROTOCOL.md 1: an HTTP answer, no 101 (not a hang-up: see srv_http.c).
+      assert.equal(res, `HTTP ${status}`, `${name}: ${res}`);
       console.log(`# ${name}: refused (${res})`);
     }
     const same = new RawWs(srv.port, { extraHeaders: `Origin: http://127.0.0.1:${srv.port}\r\n` });

@@ -26,8 +26,9 @@ test('handshake: subprotocol, path and Origin are checked', async () => {
   const srv = await startServer();
   try {
     assert.deepEqual(await handshake(srv.url, undefined), { status: 400 }, 'no subprotocol');
-    // lws itself drops an upgrade offering only unknown subprotocols, without an HTTP answer.
-    assert.ok((await handshake(srv.url, 'pose.v2')).error, 'unknown subprotocol only');
+    // Checked before lws picks a protocol, so an upgrade offering only unknown subprotocols
+    // gets an HTTP answer too (lws alone would hang up without one).
+    assert.deepEqual(await handshake(srv.url, 'pose.v2'), { status: 400 }, 'unknown subprotocol only');
     assert.deepEqual(await handshake(srv.url, ['pose.v2', 'pose.v1']), { open: true, protocol: 'pose.v1' });
     assert.deepEqual(await handshake(`ws://127.0.0.1:${srv.port}/other`, 'pose.v1'), { status: 404 });
     assert.deepEqual(await handshake(srv.url, 'pose.v1', { Origin: 'http://evil.example' }), { status: 403 });
@@ -35,7 +36,7 @@ test('handshake: subprotocol, path and Origin are checked', async () => {
     assert.deepEqual(await handshake(srv.url, 'pose.v1'), { open: true, protocol: 'pose.v1' }, 'no Origin: non-browser client');
     assert.equal(await metric(srv, /stride_handshakes_rejected_total\{reason="origin"\} (\d+)/), 1);
     assert.equal(await metric(srv, /stride_handshakes_rejected_total\{reason="path"\} (\d+)/), 1);
-    assert.equal(await metric(srv, /stride_handshakes_rejected_total\{reason="subprotocol"\} (\d+)/), 1);
+    assert.equal(await metric(srv, /stride_handshakes_rejected_total\{reason="subprotocol"\} (\d+)/), 2);
   } finally { await srv.stop(); }
   const listed = await startServer(['--origin', 'http://game.example:3000, https://viewer.example']);
   try {
