@@ -182,12 +182,12 @@ test('handshakes the daemon refuses never become sessions', async () => {
       ['foreign Origin', { extraHeaders: 'Origin: http://evil.example\r\n' }, 403],
       ['another path', { path: '/other' }, 404],
     ];
-    for (const [name, opts, want] of refused) {
+    for (const [name, opts, status] of refused) {
       const r = new RawWs(srv.port, opts);
       const res = await r.upgradedP.then(() => 'upgraded', (e) => e.message);
       r.destroy();
-      // PROTOCOL.md 1: an HTTP answer, no 101 (an answer, not a hang-up: see srv_http.c).
-      assert.equal(res, `HTTP ${want}`, `${name}: ${res}`);
+      // PROTOCOL.md 1: an HTTP answer, no 101 (not a hang-up: see srv_http.c).
+      assert.equal(res, `HTTP ${status}`, `${name}: ${res}`);
       console.log(`# ${name}: refused (${res})`);
     }
     const same = new RawWs(srv.port, { extraHeaders: `Origin: http://127.0.0.1:${srv.port}\r\n` });

@@ -26,7 +26,8 @@ test('handshake: subprotocol, path and Origin are checked', async () => {
   const srv = await startServer();
   try {
     assert.deepEqual(await handshake(srv.url, undefined), { status: 400 }, 'no subprotocol');
-    // Only unknown subprotocols: answered too (lws alone would hang up without an answer).
+    // Checked before lws picks a protocol, so an upgrade offering only unknown subprotocols
+    // gets an HTTP answer too (lws alone would hang up without one).
     assert.deepEqual(await handshake(srv.url, 'pose.v2'), { status: 400 }, 'unknown subprotocol only');
     assert.deepEqual(await handshake(srv.url, ['pose.v2', 'pose.v1']), { open: true, protocol: 'pose.v1' });
     assert.deepEqual(await handshake(`ws://127.0.0.1:${srv.port}/other`, 'pose.v1'), { status: 404 });
