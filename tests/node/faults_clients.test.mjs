@@ -115,7 +115,7 @@ test('clients that stop reading are closed by the lag policy, a hiccup is resume
       // Latest frame wins, nothing queues: about lag_soft of frames reached the socket.
       assert.ok(c.frames <= 40, `a stalled client was sent ${c.frames} frames`);
     }
-    console.log(`# stalled clients: closed with 4003 after ${fmt(tClosed / 1000, 2)} s, sent ${slow.map((c) => c.frames).join('/')} frames each; ` +
+    console.log(`# stalled clients: bye too_slow + close 4003, session gone ${fmt(tClosed / 1000, 2)} s after they stopped, sent ${slow.map((c) => c.frames).join('/')} frames each; ` +
       `server withheld ${m.get('stride_frames_dropped_total{reason="lag"}')} frames for lag`);
     report('baseline (no stalled clients)', await observe(obs, t0, t1));
     assertUnaffected('while 5 clients stalled', await observe(obs, t1, t2));
