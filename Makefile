@@ -36,10 +36,12 @@ test:
 	@tools/vendor-three.sh
 	@cd $(TBUILD) && ctest --output-on-failure -j $(JOBS)
 
-# The unit and integration tests under AddressSanitizer + UndefinedBehaviorSanitizer (with
-# LeakSanitizer): the daemon the node tests start is the sanitized build, so a leak or an
-# error in it fails the test that ran it. Timing and memory figures are not judged there
-# (STRIDE_SANITIZED). The fuzz test is left out: its targets carry the sanitizers already.
+# The unit tests and the protocol-level integration tests under AddressSanitizer +
+# UndefinedBehaviorSanitizer (with LeakSanitizer): the daemon the node tests start is the
+# sanitized build, so a leak or an error in it fails the test that ran it. The sanitized
+# daemon runs several times slower, so tests that assert frame rates and gaps (many sessions,
+# storms, the browser, scale-out) run in `make test` only; the fuzz test carries its own.
+ASAN_TESTS ?= ^(unit\..*|lint\..*|sh\.(cli|metrics|train|client)|node\.(server|server_http|server_limits|faults_wire|bvh_three))$$
 asan:
 	@tools/setup.sh --test
 	@cmake -S . -B $(ABUILD) -DCMAKE_BUILD_TYPE=Debug -DSTRIDE_SANITIZE=address,undefined >/dev/null
@@ -47,7 +49,7 @@ asan:
 	@tools/vendor-three.sh
 	@cd $(ABUILD) && STRIDE_SANITIZED=1 ASAN_OPTIONS=detect_leaks=1:abort_on_error=1 \
 	  UBSAN_OPTIONS=print_stacktrace=1:halt_on_error=1 \
-	  ctest --output-on-failure -j $(JOBS) -L 'unit|integration' -E '^sh\.fuzz$$'
+	  ctest --output-on-failure -j $(JOBS) -R '$(ASAN_TESTS)'
 
 # A long fuzzing run of every libFuzzer target (the suite runs each for 40 s), in build/fuzz.
 fuzz:
