@@ -485,6 +485,11 @@ double ipm_plan(ipm *m)
         x0 = -0.9 * tc * vs; /* the next pendulum must still pass vertical */
     double ahead = (c[0] - m->pivot[0]) * h[0] + (c[2] - m->pivot[2]) * h[1];
     double d = clampd(ahead - x0, m->p.step_min, m->p.step_max);
+    /* The cap on the step must not put the foot under or behind the COM: a fast COM (after a
+     * disturbance) then vaults the next pivot faster still. Keep it at least half an orbit
+     * step ahead of the COM, even if the step gets longer than step_max. */
+    if (ahead - d > -0.5 * o->half)
+        d = ahead + 0.5 * o->half;
     x0 = ahead - d;
     /* Lateral, dead-beat on the end velocity: the next stance is the other foot; a left
      * stance mirrors the right-stance orbit. */

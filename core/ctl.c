@@ -1,0 +1,650 @@
+/* ctl.c - the locomotion controller (see ctl.h): IPM + GPDM + constrained synthesis.
+ *
+ * Per output frame (1/fps s):
+ *   1. Steering: when the user's direction differs from the pendulum's, a turn episode of the
+ *      orientation rule (core/heading) begins `lead` frames before the pendulum is vertical
+ *      (ipm_frames_to_vertical), and the pendulum takes the new direction at vertical.
+ *   2. The pendulum (core/ipm) advances; at vertical the next footstep is re-planned and put on
+ *      the terrain (ctl_foot.c); at the end of the step the support switches.
+ *   3. The pose: the GPDM step's poses (ctl_gen) are played at real-time speed (model frames
+ *      are 1/30 s, output frames 1/fps: the step's phase is the pendulum's time in the step
+ *      times the model rate), interpolated, and constrained: root position = COM, root yaw =
+ *      the orientation rule, stance foot locked flat where the pendulum stands on it (two-bone
+ *      IK, core/ctl_leg), swing foot steered so that it lands on the planned footstep and
+ *      clears the terrain.
+ * Timing (DESIGN.md §2, "coupling IPM and GPDM timing"): the GPDM decides. Each step lasts the
+ * generated k model frames, and the pendulum's step duration is set to k/30 s at the switch,
+ * so the IPM adapts to the generated step time and both agree by construction.
+ */
+#include "ctl.h"
+
+#include <math.h>
+#include <stdlib.h>
+#include <string.h>
+
+#include "ctl_foot.h"
+#include "ctl_gen.h"
+#include "ctl_leg.h"
+#include "feat.h"
+#include "gpdm.h"
+#include "heading.h"
+#include "ipm.h"
+#include "terrain.h"
+
+#define CTL_PI 3.14159265358979323846
+
+static const double ctl_blend_tau = 0.08;  /* s: decay of offsets hidden at switches */
+static const double ctl_corr_tau = 0.06;   /* s: filter of the swing-foot correction */
+static const double ctl_clearance = 0.035; /* m: swing sole above terrain changes */
+static const double ctl_leg_buffer = 0.005;
+
+struct ctl {
+    ctl_config cfg;
+    const gpdm_model *model;
+    const terrain *terr;
+    gpdm_ws *ws;
+    double model_fps;
+    ipm_params ip;
+    ipm_orbit orbit;
+    heading_params hp;
+    double start_feat[FEAT_DIM]; /* the first pose after reset: a training frame at a switch */
+    int start_stance;
+
+    /* state */
+    ipm m;
+    heading h;
+    double desired;
+    gen_step step;
+    double blend[FEAT_DIM]; /* pose offset at the step start, decaying */
+    double lock_ankle[2][3], lock_toe[2][3];
+    double lift[3];         /* swing ankle offset at lift-off, decaying */
+    double lift_ankle[2];   /* stance-end ankle angles of the lifting foot */
+    int lift_pending;
+    double corr[3];         /* filtered swing-foot correction toward the planned footstep */
+    int landed;
+    double land_y0;         /* swing ankle height at landing */
+    double land_ankle_dofs[2];
+    double swing_start[3];  /* ipm-only: where the swing foot lifted off */
+    uint64_t frames;
+    uint64_t governed;   /* switches at which govern_speed acted */
+    uint64_t recoveries; /* times recover_if_lost reset the pendulum */
+    double time;
+    /* gpdm-only root */
+    double gx, gz;
+};
+
+void ctl_config_default(ctl_config *cfg)
+{
+    cfg->fps = 36.0;
+    cfg->mode = CTL_MODE_FULL;
+    cfg->seed = 0;
+}
+
+static double smooth01(double u)
+{
+    if (u <= 0.0)
+        return 0.0;
+    if (u >= 1.0)
+        return 1.0;
+    return u * u * (3.0 - 2.0 * u);
+}
+
+static double model_fps_of(const gpdm_model *m)
+{
+    const char *s = m && m->layout ? strstr(m->layout, "fps=") : NULL;
+    double f = s ? strtod(s + 4, NULL) : 0.0;
+    return f >= 10.0 && f <= 240.0 ? f : 30.0;
+}
+
+/* The training pose to start from: the frame just after the second support switch of the
+ * first clip (by the paper's rule), so that the first step is a whole one. */
+static void pick_start(ctl *c)
+{
+    const gpdm_model *m = c->model;
+    size_t n = m->n, end = m->nseg > 1 ? m->starts[1] : n;
+    int stance = -1, rise = 0, switches = 0;
+    double prev = 0.0;
+    size_t pick = 0;
+    for (size_t t = 0; t < end; t++) {
+        double f[FEAT_DIM], hl, hr;
+        for (size_t d = 0; d < FEAT_DIM; d++)
+            f[d] = m->y[t + d * n] + m->y_mean[d];
+        gen_foot_heights(f, &hl, &hr);
+        if (stance < 0) {
+            stance = hl <= hr ? SKEL_LEFT : SKEL_RIGHT;
+            prev = stance == SKEL_LEFT ? hl : hr;
+            continue;
+        }
+        double h = stance == SKEL_LEFT ? hl : hr;
+        rise = h > prev ? rise + 1 : 0;
+        prev = h;
+        if (rise == 3) {
+            stance = 1 - stance;
+            rise = 0;
+            prev = stance == SKEL_LEFT ? hl : hr;
+            if (++switches == 2) {
+                pick = t;
+                break;
+            }
+        }
+    }
+    for (size_t d = 0; d < FEAT_DIM; d++)
+        c->start_feat[d] = m->y[pick + d * n] + m->y_mean[d];
+    c->start_stance = stance;
+}
+
+static double ground(const ctl *c, double x, double z)
+{
+    return terrain_height(c->terr, x, z);
+}
+
+/* Ankle and flat toe targets for a foot standing at pivot p with yaw psi. */
+static void flat_foot_at(const double p[3], double psi, double ankle[3], double toe[3])
+{
+    double ah = skel_ankle_height(), hl = foot_toe_reach();
+    ankle[0] = p[0];
+    ankle[1] = p[1] + ah;
+    ankle[2] = p[2];
+    toe[0] = p[0] + hl * sin(psi);
+    toe[1] = p[1];
+    toe[2] = p[2] + hl * cos(psi);
+}
+
+/* Heading of a foot in a pose: its ankle-to-toe direction seen from above. */
+static double foot_yaw(const double dof[SKEL_NDOF], int side)
+{
+    double a[3], t[3];
+    leg_foot(dof, side, a, t);
+    return heading_of(t[0] - a[0], t[2] - a[2]);
+}
+
+/* Plans the next footstep on the terrain (after ipm_plan or at the step start). */
+static void place_next(ctl *c)
+{
+    double n[3];
+    memcpy(n, c->m.next, sizeof n);
+    foot_place(c->terr, c->m.dir, n);
+    /* One tread per step: a footstep more than a stair's rise above or below the pivot is
+     * pulled back toward it onto the nearer level. */
+    double ux = sin(c->m.dir), uz = cos(c->m.dir);
+    for (int i = 0; i < 25 && fabs(n[1] - c->m.pivot[1]) > 0.2; i++) {
+        n[0] -= 0.02 * ux;
+        n[2] -= 0.02 * uz;
+        foot_place(c->terr, c->m.dir, n);
+    }
+    ipm_set_next(&c->m, n);
+}
+
+static st_status new_step(ctl *c, const double start[FEAT_DIM], int stance)
+{
+    if (c->cfg.mode == CTL_MODE_IPM_ONLY) {
+        c->step.k = (int)lround(c->ip.step_time * c->model_fps);
+        c->step.land = c->step.k;
+        c->step.stance = stance;
+        c->step.forced = 0;
+        c->step.var = 0.0;
+        return ST_OK;
+    }
+    return gen_step_make(c->model, c->ws, start, stance, c->model_fps, &c->step);
+}
+
+void ctl_reset(ctl *c)
+{
+    memset(c->blend, 0, sizeof c->blend);
+    memset(c->corr, 0, sizeof c->corr);
+    memset(c->lift, 0, sizeof c->lift);
+    c->lift_pending = 0;
+    c->landed = 0;
+    c->frames = 0;
+    c->time = 0.0;
+    c->desired = 0.0;
+    c->gx = c->gz = 0.0;
+    heading_init(&c->h, &c->hp, 0.0);
+    int stance = c->model ? c->start_stance : SKEL_LEFT;
+    if (new_step(c, c->start_feat, stance) != ST_OK)
+        c->step.k = (int)lround(c->ip.step_time * c->model_fps);
+    double g0 = ground(c, 0.0, 0.0);
+    ipm_init(&c->m, &c->ip, &c->orbit, 0.0, 0.0, g0, 0.0, stance, c->step.k / c->model_fps);
+    c->m.pending_dir = 0.0;
+    c->m.next_T = c->ip.step_time;
+    place_next(c);
+    /* The stance foot stands on the pivot; the swing foot starts where the pose has it. */
+    flat_foot_at(c->m.pivot, 0.0, c->lock_ankle[stance], c->lock_toe[stance]);
+    double dof[SKEL_NDOF], a[3], t[3];
+    double com[3];
+    ipm_com(&c->m, com);
+    feat_frame_to_dof(c->start_feat, com[0], com[2], 0.0, dof);
+    dof[SKEL_ROOT_Y] = com[1];
+    leg_foot(dof, 1 - stance, a, t);
+    double p[3] = {a[0], ground(c, a[0], a[2]), a[2]};
+    flat_foot_at(p, foot_yaw(dof, 1 - stance), c->lock_ankle[1 - stance], c->lock_toe[1 - stance]);
+    memcpy(c->swing_start, p, sizeof p);
+    c->lift_pending = 1;
+    c->lift_ankle[0] = dof[skel_joint(1 - stance == SKEL_LEFT ? SKEL_J_FOOT_L : SKEL_J_FOOT_R)->first_dof];
+    c->lift_ankle[1] = dof[skel_joint(1 - stance == SKEL_LEFT ? SKEL_J_FOOT_L : SKEL_J_FOOT_R)->first_dof + 1];
+}
+
+st_status ctl_create(const gpdm_model *model, const terrain *terr, const ctl_config *cfg, ctl **out,
+                     st_error *err)
+{
+    if (!cfg || !out)
+        return st_fail(err, ST_EINVAL, 0, "ctl_create: NULL argument");
+    *out = NULL;
+    if (!(cfg->fps >= 36.0 && cfg->fps <= 120.0))
+        return st_fail(err, ST_ERANGE, 0, "ctl_create: fps %g outside 36..120", cfg->fps);
+    if (cfg->mode != CTL_MODE_FULL && cfg->mode != CTL_MODE_IPM_ONLY &&
+        cfg->mode != CTL_MODE_GPDM_ONLY)
+        return st_fail(err, ST_EINVAL, 0, "ctl_create: unknown mode %d", (int)cfg->mode);
+    if (!model && cfg->mode != CTL_MODE_IPM_ONLY)
+        return st_fail(err, ST_EINVAL, 0, "ctl_create: this mode needs a model");
+    if (model && (model->q != 4 || model->d != FEAT_DIM))
+        return st_fail(err, ST_EINVAL, 0,
+                       "ctl_create: model has %zu latent and %zu pose dimensions, want 4 and %d",
+                       model->q, model->d, FEAT_DIM);
+    ctl *c = calloc(1, sizeof *c);
+    if (!c)
+        return st_fail(err, ST_ENOMEM, 0, "ctl_create: out of memory");
+    c->cfg = *cfg;
+    c->model = cfg->mode == CTL_MODE_IPM_ONLY ? NULL : model;
+    c->terr = terr;
+    c->model_fps = model_fps_of(model);
+    if (c->model && gpdm_ws_create(c->model, &c->ws) != ST_OK) {
+        free(c);
+        return st_fail(err, ST_ENOMEM, 0, "ctl_create: out of memory");
+    }
+    ipm_params_default(&c->ip);
+    ipm_orbit_solve(&c->ip, &c->orbit);
+    heading_params_for_fps(&c->hp, cfg->fps);
+    if (c->model)
+        pick_start(c);
+    else
+        foot_neutral_features(c->start_feat);
+    ctl_reset(c);
+    *out = c;
+    return ST_OK;
+}
+
+void ctl_destroy(ctl *c)
+{
+    if (!c)
+        return;
+    gpdm_ws_free(c->ws);
+    free(c);
+}
+
+st_status ctl_set_heading(ctl *c, double yaw)
+{
+    if (!isfinite(yaw))
+        return ST_EINVAL;
+    /* Keep the target next to the current yaw so that the turn takes the short way. */
+    c->desired = c->h.yaw + heading_wrap(yaw - c->h.yaw);
+    return ST_OK;
+}
+
+st_status ctl_set_direction(ctl *c, double dx, double dz)
+{
+    if (!isfinite(dx) || !isfinite(dz) || (dx == 0.0 && dz == 0.0))
+        return ST_EINVAL;
+    return ctl_set_heading(c, heading_of(dx, dz));
+}
+
+void ctl_set_terrain(ctl *c, const terrain *terr)
+{
+    c->terr = terr;
+}
+
+/* ---- one output frame ----------------------------------------------------------------- */
+
+/* Turn episodes: begin one `lead` frames before the pendulum is vertical when the desired
+ * direction differs from the pendulum's. */
+static void steer(ctl *c, double dt)
+{
+    double want = c->m.dir + heading_wrap(c->desired - c->m.dir);
+    if (fabs(want - c->m.dir) < 1e-9 || c->m.past_vertical)
+        return;
+    if (c->h.turning && fabs(c->h.target - want) < 1e-12 && fabs(c->m.pending_dir - want) < 1e-12)
+        return; /* this episode is under way */
+    int ftv = ipm_frames_to_vertical(&c->m, NULL, dt, c->hp.lead);
+    if (ftv >= 0 && ftv <= c->hp.lead) {
+        heading_begin_turn(&c->h, want);
+        ipm_set_pending_dir(&c->m, want);
+    }
+}
+
+static void interp_feat(const ctl *c, double u, double out[FEAT_DIM])
+{
+    int k = c->step.k;
+    if (u < 0.0)
+        u = 0.0;
+    if (u > k)
+        u = k;
+    int i = (int)floor(u);
+    if (i >= k)
+        i = k - 1;
+    double a = u - i;
+    for (int d = 0; d < FEAT_DIM; d++)
+        out[d] = (1.0 - a) * c->step.feat[i][d] + a * c->step.feat[i + 1][d];
+}
+
+static int ankle_dof(int side)
+{
+    return skel_joint(side == SKEL_LEFT ? SKEL_J_FOOT_L : SKEL_J_FOOT_R)->first_dof;
+}
+
+/* The step time is the GPDM's, not the pendulum's, so nothing in the pendulum itself stops a
+ * disturbed walk (a reversal, a late footstep) from speeding up or stalling step after step;
+ * foot placement alone, capped at step_max, cannot brake a fixed-time step. At each switch,
+ * a sagittal speed outside +-15% of the orbit's is pulled half-way back into the band (the
+ * effect of a stance-ankle torque the point-mass model lacks). Counted in c->governed. */
+static void govern_speed(ctl *c)
+{
+    double v[3], h[2] = {sin(c->m.frame_yaw), cos(c->m.frame_yaw)};
+    ipm_com_velocity(&c->m, v);
+    double vs = v[0] * h[0] + v[2] * h[1], ref = c->orbit.v_switch;
+    double lo = 0.85 * ref, hi = 1.15 * ref, want = vs;
+    if (vs > hi)
+        want = vs - 0.5 * (vs - hi);
+    else if (vs < lo)
+        want = vs + 0.5 * (lo - vs);
+    if (want != vs && fabs(vs) > 1e-6) {
+        c->m.dtheta *= want / vs;
+        c->governed++;
+    }
+}
+
+/* Last line of defence: a pendulum far off its orbit (COM more than 1.5 m from the pivot or
+ * faster than 2.5x the walking speed, which only a numerical or planning failure produces) is
+ * put back on the orbit where the COM is, facing the root's heading. The feet are re-locked
+ * there: a visible hop, but the session goes on. Counted in ctl_frame.recoveries. */
+static void recover_if_lost(ctl *c)
+{
+    double com[3], v[3];
+    ipm_com(&c->m, com);
+    ipm_com_velocity(&c->m, v);
+    double dx = com[0] - c->m.pivot[0], dz = com[2] - c->m.pivot[2];
+    double sp = hypot(v[0], v[2]);
+    int finite = isfinite(com[0]) && isfinite(com[1]) && isfinite(com[2]) && isfinite(sp);
+    if (finite && hypot(dx, dz) < 1.5 && sp < 2.5 * c->ip.speed)
+        return;
+    c->recoveries++;
+    if (!finite) {
+        com[0] = c->m.pivot[0];
+        com[2] = c->m.pivot[2];
+    }
+    int stance = c->step.stance;
+    uint64_t steps = c->m.steps;
+    double t_total = c->m.time;
+    ipm_init(&c->m, &c->ip, &c->orbit, com[0], com[2], ground(c, com[0], com[2]), c->h.yaw, stance,
+             c->step.k / c->model_fps);
+    c->m.steps = steps;
+    c->m.time = t_total;
+    c->m.dir = c->m.pending_dir = c->h.yaw;
+    c->m.next_T = c->ip.step_time;
+    place_next(c);
+    flat_foot_at(c->m.pivot, c->h.yaw, c->lock_ankle[stance], c->lock_toe[stance]);
+    c->landed = 0;
+    memset(c->corr, 0, sizeof c->corr);
+}
+
+/* Support switch: the landed swing foot becomes the pivot, the next step is generated. */
+static st_status do_switch(ctl *c, const double last_dof[SKEL_NDOF])
+{
+    int old = c->step.stance, st = 1 - old;
+    double a[3], t[3];
+    leg_foot(last_dof, st, a, t);
+    double p[3] = {a[0], ground(c, a[0], a[2]), a[2]};
+    flat_foot_at(p, foot_yaw(last_dof, st), c->lock_ankle[st], c->lock_toe[st]);
+    ipm_set_next(&c->m, p);
+    double end[FEAT_DIM];
+    memcpy(end, c->step.feat[c->step.k], sizeof end);
+    st_status s = new_step(c, end, st);
+    if (s != ST_OK)
+        return s;
+    if (c->cfg.mode != CTL_MODE_IPM_ONLY)
+        for (int d = 0; d < FEAT_DIM; d++)
+            c->blend[d] = end[d] - c->step.feat[0][d] + c->blend[d] * exp(-c->m.t / ctl_blend_tau);
+    ipm_switch(&c->m, c->step.k / c->model_fps);
+    govern_speed(c);
+    c->m.next_T = c->ip.step_time;
+    place_next(c);
+    c->lift_pending = 1;
+    c->lift_ankle[0] = last_dof[ankle_dof(old)];
+    c->lift_ankle[1] = last_dof[ankle_dof(old) + 1];
+    leg_foot(last_dof, old, a, t);
+    memcpy(c->swing_start, (double[3]){a[0], c->lock_ankle[old][1] - skel_ankle_height(), a[2]},
+           sizeof c->swing_start);
+    c->landed = 0;
+    memset(c->corr, 0, sizeof c->corr);
+    return ST_OK;
+}
+
+/* Where the swing ankle would land with no correction: the landing pose's ankle, relative to
+ * the root, put on the COM predicted for the landing time. */
+static void natural_landing(const ctl *c, double out[3])
+{
+    double ce[3], ve[3];
+    ipm_predict_end(&c->m, ce, ve);
+    double back = (c->step.k - c->step.land) / c->model_fps;
+    double dof[SKEL_NDOF], a[3], t[3];
+    feat_frame_to_dof(c->step.feat[c->step.land], 0.0, 0.0, 0.0, dof);
+    leg_foot(dof, 1 - c->step.stance, a, t);
+    double yaw = c->h.turning ? c->h.target : c->h.yaw;
+    double cy = cos(yaw), sy = sin(yaw);
+    out[0] = ce[0] - ve[0] * back + cy * a[0] + sy * a[2];
+    out[2] = ce[2] - ve[2] * back - sy * a[0] + cy * a[2];
+    out[1] = ce[1] - ve[1] * back + a[1] - dof[SKEL_ROOT_Y];
+}
+
+/* Composes the constrained pose of the current frame into out->dof. */
+static void synthesize(ctl *c, double dt, ctl_frame *out)
+{
+    double com[3];
+    ipm_com(&c->m, com);
+    int stance = c->step.stance, sw = 1 - stance;
+    double u = c->m.t * c->model_fps, f[FEAT_DIM];
+    double *dof = out->dof;
+    if (c->cfg.mode == CTL_MODE_IPM_ONLY) {
+        memcpy(f, c->start_feat, sizeof f);
+    } else {
+        interp_feat(c, u, f);
+        double w = exp(-c->m.t / ctl_blend_tau);
+        for (int d = 0; d < FEAT_DIM; d++)
+            f[d] += w * c->blend[d];
+    }
+    feat_frame_to_dof(f, com[0], com[2], c->h.yaw, dof);
+    dof[SKEL_ROOT_Y] = com[1];
+
+    /* Stance foot: exact and flat. */
+    leg_reach(dof, stance, c->lock_ankle[stance], ctl_leg_buffer);
+    leg_point_foot(dof, stance, c->lock_toe[stance]);
+
+    /* Swing foot. */
+    double a_nat[3], toe_nat[3], target[3];
+    leg_foot(dof, sw, a_nat, toe_nat);
+    double ah = skel_ankle_height();
+    int land = c->step.land > 0 ? c->step.land : 1;
+    if (c->lift_pending) {
+        for (int k = 0; k < 3; k++)
+            c->lift[k] = c->lock_ankle[sw][k] - a_nat[k];
+        c->lift_pending = 0;
+    }
+    double wl = exp(-c->m.t / ctl_blend_tau);
+    if (!c->landed) {
+        double P[3] = {c->m.next[0], c->m.next[1] + ah, c->m.next[2]};
+        double s = u / land;
+        if (c->cfg.mode == CTL_MODE_IPM_ONLY) {
+            /* A procedural swing: straight from lift-off to the footstep, raised mid-way. */
+            double w = smooth01(s);
+            for (int k = 0; k < 3; k++)
+                target[k] = (1.0 - w) * c->swing_start[k] + w * c->m.next[k];
+            target[1] += ah + 0.08 * sin(CTL_PI * fmin(s, 1.0));
+        } else {
+            double N[3], a = 1.0 - exp(-dt / ctl_corr_tau);
+            natural_landing(c, N);
+            /* The filter hides the jumps of the plan at vertical; the last third of the swing
+             * closes its lag, so the foot comes down exactly on the planned footstep. */
+            double exact = smooth01((s - 0.65) / 0.35);
+            for (int k = 0; k < 3; k++) {
+                c->corr[k] += a * (P[k] - N[k] - c->corr[k]);
+                double want = c->corr[k] + exact * (P[k] - N[k] - c->corr[k]);
+                target[k] = a_nat[k] + wl * c->lift[k] + smooth01(s) * want;
+            }
+        }
+        /* Clearance: over a terrain change the sole stays above everything it passes. */
+        double g_hi = foot_swept_height(c->terr, target, c->m.dir);
+        double g_lo = fmin(c->swing_start[1], c->m.next[1]);
+        double margin = g_hi > g_lo + 1e-3 ? ctl_clearance * (1.0 - smooth01((s - 0.8) / 0.2)) : 0.0;
+        double floor_y = fmax(g_hi, ground(c, target[0], target[2])) + ah + margin;
+        if (s < 1.0 && target[1] < floor_y)
+            target[1] = floor_y;
+        if (s >= 1.0) {
+            c->landed = 1;
+            c->land_y0 = target[1];
+            /* The foot stays where it came down; the pendulum's next pivot is that point. */
+            double p[3] = {target[0], 0.0, target[2]};
+            foot_place_keep(c->terr, p);
+            ipm_set_next(&c->m, p);
+            flat_foot_at(p, foot_yaw(dof, sw), c->lock_ankle[sw], c->lock_toe[sw]);
+            c->land_ankle_dofs[0] = dof[ankle_dof(sw)];
+            c->land_ankle_dofs[1] = dof[ankle_dof(sw) + 1];
+        }
+    }
+    if (c->landed) {
+        double k1 = c->step.k > land ? (u - land) / (double)(c->step.k - land) : 1.0;
+        double w = smooth01(k1);
+        memcpy(target, c->lock_ankle[sw], sizeof target);
+        target[1] = (1.0 - w) * c->land_y0 + w * c->lock_ankle[sw][1];
+        leg_reach(dof, sw, target, ctl_leg_buffer);
+        double natural[2] = {dof[ankle_dof(sw)], dof[ankle_dof(sw) + 1]};
+        leg_point_foot(dof, sw, c->lock_toe[sw]);
+        for (int k = 0; k < 2; k++)
+            dof[ankle_dof(sw) + k] = (1.0 - w) * natural[k] + w * dof[ankle_dof(sw) + k];
+        out->contact[sw] = 1;
+    } else {
+        leg_reach(dof, sw, target, ctl_leg_buffer);
+        if (c->cfg.mode == CTL_MODE_IPM_ONLY) {
+            double tt[3] = {target[0] + foot_toe_reach() * sin(c->h.yaw), target[1] - ah,
+                            target[2] + foot_toe_reach() * cos(c->h.yaw)};
+            leg_point_foot(dof, sw, tt);
+        } else {
+            /* Ease the ankle out of its flat stance angles after lift-off. */
+            for (int k = 0; k < 2; k++)
+                dof[ankle_dof(sw) + k] += wl * (c->lift_ankle[k] - dof[ankle_dof(sw) + k]);
+        }
+        out->contact[sw] = 0;
+    }
+    out->contact[stance] = 1;
+    if (c->cfg.mode != CTL_MODE_IPM_ONLY) {
+        double a = fmin(fmax(u, 0.0), (double)c->step.k);
+        int i = (int)floor(a);
+        if (i >= c->step.k)
+            i = c->step.k - 1;
+        double fr = a - i;
+        for (int k = 0; k < 4; k++)
+            out->latent[k] = (1.0 - fr) * c->step.x[i][k] + fr * c->step.x[i + 1][k];
+    }
+}
+
+/* gpdm-only: the rollout played along the commanded heading, root integrated from the
+ * generated rates, no pendulum, no contacts enforced. */
+static st_status step_gpdm_only(ctl *c, double dt, ctl_frame *out)
+{
+    double u = c->m.t * c->model_fps;
+    if (u >= c->step.k) {
+        double end[FEAT_DIM];
+        memcpy(end, c->step.feat[c->step.k], sizeof end);
+        st_status s = new_step(c, end, 1 - c->step.stance);
+        if (s != ST_OK)
+            return s;
+        for (int d = 0; d < FEAT_DIM; d++)
+            c->blend[d] = end[d] - c->step.feat[0][d];
+        c->m.t = (u - c->step.k >= 0 ? 0.0 : 0.0);
+        c->m.steps++;
+        if (fabs(heading_wrap(c->desired - c->h.yaw)) > 1e-9)
+            heading_begin_turn(&c->h, c->h.yaw + heading_wrap(c->desired - c->h.yaw));
+        u = 0.0;
+    }
+    if (!c->h.turning && fabs(heading_wrap(c->desired - c->h.yaw)) > 1e-9)
+        heading_begin_turn(&c->h, c->h.yaw + heading_wrap(c->desired - c->h.yaw));
+    heading_step(&c->h);
+    double f[FEAT_DIM];
+    interp_feat(c, u, f);
+    double w = exp(-c->m.t / ctl_blend_tau);
+    for (int d = 0; d < FEAT_DIM; d++)
+        f[d] += w * c->blend[d];
+    double yaw = c->h.yaw;
+    c->gx += dt * (f[FEAT_VEL_FWD] * sin(yaw) + f[FEAT_VEL_LAT] * cos(yaw));
+    c->gz += dt * (f[FEAT_VEL_FWD] * cos(yaw) - f[FEAT_VEL_LAT] * sin(yaw));
+    feat_frame_to_dof(f, c->gx, c->gz, yaw, out->dof);
+    out->dof[SKEL_ROOT_Y] += ground(c, c->gx, c->gz);
+    c->m.t += dt;
+    int st = c->step.stance;
+    double a[3], t[3];
+    leg_foot(out->dof, st, a, t);
+    out->stance = st;
+    out->contact[st] = 1;
+    out->contact[1 - st] = 0;
+    memcpy(out->com, (double[3]){out->dof[0], out->dof[1], out->dof[2]}, sizeof out->com);
+    memcpy(out->foot_current, (double[3]){a[0], ground(c, a[0], a[2]), a[2]},
+           sizeof out->foot_current);
+    memcpy(out->foot_next, out->foot_current, sizeof out->foot_next);
+    double fr = fmin(u, (double)c->step.k);
+    int i = (int)floor(fr) >= c->step.k ? c->step.k - 1 : (int)floor(fr);
+    for (int k = 0; k < 4; k++)
+        out->latent[k] = (1.0 - (fr - i)) * c->step.x[i][k] + (fr - i) * c->step.x[i + 1][k];
+    out->step_index = c->m.steps;
+    return ST_OK;
+}
+
+st_status ctl_step(ctl *c, ctl_frame *out)
+{
+    double dt = 1.0 / c->cfg.fps;
+    memset(out, 0, sizeof *out);
+    st_status s = ST_OK;
+    if (c->cfg.mode == CTL_MODE_GPDM_ONLY) {
+        s = step_gpdm_only(c, dt, out);
+    } else {
+        steer(c, dt);
+        heading_step(&c->h);
+        double left = dt;
+        for (int guard = 0; left > 1e-12 && guard < 8; guard++) {
+            ipm_events ev;
+            left -= ipm_advance(&c->m, left, &ev);
+            if (ev.vertical) {
+                /* The pendulum turns at vertical, all at once: its COM is over the pivot, so
+                 * redirecting the velocity there adds no sideways lean (turning the pendulum
+                 * frame with the root, frame by frame, tipped it over on sharp turns). */
+                if (ev.dir_changed)
+                    ipm_rotate(&c->m, c->m.dir - c->m.frame_yaw);
+                ipm_plan(&c->m);
+                place_next(c);
+            }
+            if (ev.step_end) {
+                /* The switch needs the pose at the switch instant: synthesize it first. */
+                synthesize(c, 0.0, out);
+                if ((s = do_switch(c, out->dof)) != ST_OK)
+                    break;
+            }
+        }
+        recover_if_lost(c);
+        synthesize(c, dt, out);
+        out->stance = c->step.stance;
+        ipm_com(&c->m, out->com);
+        memcpy(out->foot_current, c->m.pivot, sizeof out->foot_current);
+        memcpy(out->foot_next, c->m.next, sizeof out->foot_next);
+        out->step_index = c->m.steps;
+    }
+    c->frames++;
+    c->time += dt;
+    out->heading = c->h.yaw;
+    out->desired_heading = c->desired;
+    out->frame_index = c->frames;
+    out->time = c->time;
+    out->latent_var = c->step.var;
+    out->recoveries = c->recoveries;
+    out->governed = c->governed;
+    for (int i = 0; i < SKEL_NDOF; i++)
+        if (!isfinite(out->dof[i]))
+            return ST_ENUMERIC;
+    return s;
+}

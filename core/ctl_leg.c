@@ -1,0 +1,182 @@
+/* ctl_leg.c - leg IK on joint angles (see ctl_leg.h). */
+#include "ctl_leg.h"
+
+#include <math.h>
+#include <string.h>
+
+#include "ik.h"
+#include "rot3.h"
+
+typedef struct leg_idx {
+    int femur, tibia, foot, toes; /* joints */
+    int hip, knee, ankle;         /* first DOF of each (hip: flex, twist, abd) */
+} leg_idx;
+
+static leg_idx leg_of(int side)
+{
+    leg_idx l;
+    if (side == SKEL_RIGHT) {
+        l.femur = SKEL_J_FEMUR_R;
+        l.tibia = SKEL_J_TIBIA_R;
+        l.foot = SKEL_J_FOOT_R;
+        l.toes = SKEL_J_TOES_R;
+    } else {
+        l.femur = SKEL_J_FEMUR_L;
+        l.tibia = SKEL_J_TIBIA_L;
+        l.foot = SKEL_J_FOOT_L;
+        l.toes = SKEL_J_TOES_L;
+    }
+    l.hip = skel_joint(l.femur)->first_dof;
+    l.knee = skel_joint(l.tibia)->first_dof;
+    l.ankle = skel_joint(l.foot)->first_dof;
+    return l;
+}
+
+static void transpose(const double a[9], double t[9])
+{
+    for (int i = 0; i < 3; i++)
+        for (int j = 0; j < 3; j++)
+            t[3 * i + j] = a[3 * j + i];
+}
+
+/* Writes joint j's kept DOFs from its new local rotation R, nearest to the current values. */
+static void set_joint_from_rotation(double dof[SKEL_NDOF], int j, const double R[9])
+{
+    const skel_joint_desc *jd = skel_joint(j);
+    double ref[3], ang[3];
+    memcpy(ref, jd->fixed, sizeof ref);
+    for (int i = 0; i < jd->ndof; i++)
+        ref[skel_dof(jd->first_dof + i)->axis] = dof[jd->first_dof + i];
+    rot3_to_euler(jd->order, R, ref, ang);
+    for (int i = 0; i < jd->ndof; i++)
+        dof[jd->first_dof + i] = ang[skel_dof(jd->first_dof + i)->axis];
+}
+
+double leg_reach(double dof[SKEL_NDOF], int side, const double target[3], double buffer)
+{
+    leg_idx l = leg_of(side);
+    double err = 0.0;
+    for (int it = 0; it < 4; it++) {
+        skel_pose p;
+        skel_fk(dof, &p);
+        double e[3];
+        for (int k = 0; k < 3; k++)
+            e[k] = p.pos[l.foot][k] - target[k];
+        err = sqrt(e[0] * e[0] + e[1] * e[1] + e[2] * e[2]);
+        if (err < 1e-6)
+            break;
+        ik_result r;
+        if (ik_two_bone(p.pos[l.femur], p.pos[l.tibia], p.pos[l.foot], target, NULL, buffer, &r) !=
+            0)
+            break;
+        double keep[4] = {dof[l.hip], dof[l.hip + 1], dof[l.hip + 2], dof[l.knee]};
+        /* New world rotations: femur' = r_hip femur, tibia' = r_knee r_hip tibia. Local ones
+         * follow from the parents' (the root does not move). */
+        double wf[9], wt[9], tmp[9], pt[9], loc[9];
+        rot3_mul(r.r_hip, p.rot[l.femur], wf);
+        rot3_mul(r.r_hip, p.rot[l.tibia], tmp);
+        rot3_mul(r.r_knee, tmp, wt);
+        transpose(p.rot[SKEL_J_ROOT], pt);
+        rot3_mul(pt, wf, loc);
+        set_joint_from_rotation(dof, l.femur, loc);
+        /* The hip's kept axes may not reproduce wf exactly: take the knee relative to the
+         * femur the angles give. */
+        double lf[9], wf2[9];
+        skel_local_rotation(l.femur, dof, lf);
+        rot3_mul(p.rot[SKEL_J_ROOT], lf, wf2);
+        transpose(wf2, pt);
+        rot3_mul(pt, wt, loc);
+        set_joint_from_rotation(dof, l.tibia, loc);
+        if (!(isfinite(dof[l.hip]) && isfinite(dof[l.hip + 1]) && isfinite(dof[l.hip + 2]) &&
+              isfinite(dof[l.knee]))) {
+            /* Degenerate geometry (a straight leg pointed at the target): keep the last good
+             * angles rather than poison the frame. */
+            memcpy(&dof[l.hip], keep, 3 * sizeof keep[0]);
+            dof[l.knee] = keep[3];
+            break;
+        }
+    }
+    return err;
+}
+
+/* Toe point for ankle angles a (flex, twist) given the tibia's world frame and the ankle. */
+static void toe_for(double dof[SKEL_NDOF], const leg_idx *l, const skel_pose *p, const double a[2],
+                    double toe[3])
+{
+    double save0 = dof[l->ankle], save1 = dof[l->ankle + 1];
+    dof[l->ankle] = a[0];
+    dof[l->ankle + 1] = a[1];
+    skel_pose q;
+    double lf[9], lt[9], o[3];
+    skel_local_rotation(l->foot, dof, lf);
+    skel_local_rotation(l->toes, dof, lt);
+    memcpy(q.pos[l->foot], p->pos[l->foot], sizeof q.pos[0]);
+    rot3_mul(p->rot[l->tibia], lf, q.rot[l->foot]);
+    rot3_apply(q.rot[l->foot], skel_joint(l->toes)->offset, o);
+    for (int k = 0; k < 3; k++)
+        q.pos[l->toes][k] = q.pos[l->foot][k] + o[k];
+    rot3_mul(q.rot[l->foot], lt, q.rot[l->toes]);
+    skel_foot f;
+    skel_foot_points(&q, l->foot == SKEL_J_FOOT_R ? SKEL_RIGHT : SKEL_LEFT, &f);
+    memcpy(toe, f.toe, sizeof f.toe);
+    dof[l->ankle] = save0;
+    dof[l->ankle + 1] = save1;
+}
+
+double leg_point_foot(double dof[SKEL_NDOF], int side, const double toe_target[3])
+{
+    leg_idx l = leg_of(side);
+    skel_pose p;
+    skel_fk(dof, &p);
+    double a[2] = {dof[l.ankle], dof[l.ankle + 1]}, toe[3], err = 0.0;
+    for (int it = 0; it < 5; it++) {
+        toe_for(dof, &l, &p, a, toe);
+        double r[3], J[3][2];
+        for (int k = 0; k < 3; k++)
+            r[k] = toe[k] - toe_target[k];
+        err = sqrt(r[0] * r[0] + r[1] * r[1] + r[2] * r[2]);
+        if (err < 1e-7)
+            break;
+        const double h = 1e-6;
+        for (int c = 0; c < 2; c++) {
+            double b[2] = {a[0], a[1]}, tb[3];
+            b[c] += h;
+            toe_for(dof, &l, &p, b, tb);
+            for (int k = 0; k < 3; k++)
+                J[k][c] = (tb[k] - toe[k]) / h;
+        }
+        /* Damped normal equations, 2x2. */
+        double A00 = 1e-9, A01 = 0.0, A11 = 1e-9, g0 = 0.0, g1 = 0.0;
+        for (int k = 0; k < 3; k++) {
+            A00 += J[k][0] * J[k][0];
+            A01 += J[k][0] * J[k][1];
+            A11 += J[k][1] * J[k][1];
+            g0 += J[k][0] * r[k];
+            g1 += J[k][1] * r[k];
+        }
+        double det = A00 * A11 - A01 * A01;
+        if (!(fabs(det) > 1e-18))
+            break;
+        a[0] -= (A11 * g0 - A01 * g1) / det;
+        a[1] -= (A00 * g1 - A01 * g0) / det;
+    }
+    if (isfinite(a[0]) && isfinite(a[1])) {
+        dof[l.ankle] = a[0];
+        dof[l.ankle + 1] = a[1];
+    }
+    a[0] = dof[l.ankle];
+    a[1] = dof[l.ankle + 1];
+    toe_for(dof, &l, &p, a, toe);
+    double r[3] = {toe[0] - toe_target[0], toe[1] - toe_target[1], toe[2] - toe_target[2]};
+    return sqrt(r[0] * r[0] + r[1] * r[1] + r[2] * r[2]);
+}
+
+void leg_foot(const double dof[SKEL_NDOF], int side, double ankle[3], double toe[3])
+{
+    skel_pose p;
+    skel_fk(dof, &p);
+    skel_foot f;
+    skel_foot_points(&p, side, &f);
+    memcpy(ankle, f.ankle, sizeof f.ankle);
+    memcpy(toe, f.toe, sizeof f.toe);
+}

@@ -1,0 +1,26 @@
+/* ctl_leg.h - leg joint angles that put an ankle on a target and keep a foot flat (prefix
+ * leg_). Internal to the controller: the exact-contact step of the synthesis
+ * (research/gpdm.md §3.3 step 6). Works on a 31-DOF frame in place; the root and every other
+ * joint are left as they are. No allocation.
+ */
+#ifndef CORE_CTL_LEG_H
+#define CORE_CTL_LEG_H
+
+#include "skel.h"
+
+/* Moves the hip (3 DOFs) and knee (1 DOF) of `side` so that its ankle reaches target (world),
+ * keeping the knee's bend plane from the pose: analytic two-bone IK (core/ik), turned into
+ * joint angles and repeated (at most 4 times) until the ankle is within 1e-6 m, since the
+ * single-axis knee makes one pass approximate. Out-of-reach targets are pulled in to the
+ * reach minus `buffer`. Returns the final ankle error (m). */
+double leg_reach(double dof[SKEL_NDOF], int side, const double target[3], double buffer);
+
+/* Sets the ankle's two DOFs (flex, twist) of `side` so that the foot's toe point
+ * (skel_foot_points) goes as near as it can to toe_target (world) with the ankle where it is:
+ * two-unknown Gauss-Newton on forward kinematics of the foot. Returns the toe error (m). */
+double leg_point_foot(double dof[SKEL_NDOF], int side, const double toe_target[3]);
+
+/* The ankle and toe point of `side` in the pose. */
+void leg_foot(const double dof[SKEL_NDOF], int side, double ankle[3], double toe[3]);
+
+#endif

@@ -1,0 +1,276 @@
+/* test_ctl.c - the locomotion controller on a model trained here on the four clips (a short
+ * training: these tests are about the controller's mechanics; quality figures on the default
+ * model are the walk benchmarks' job): inputs, determinism, the three modes, the walk going
+ * on, the stance foot staying put, turning, bad input.
+ */
+#include <math.h>
+#include <stdlib.h>
+#include <string.h>
+
+#include "ctl.h"
+#include "feat.h"
+#include "gpdm.h"
+#include "gpdm_train.h"
+#include "heading.h"
+#include "mat.h"
+#include "skel.h"
+#include "terrain.h"
+#include "test.h"
+#include "train_data.h"
+
+enum { CTL_TEST_ITERS = 300 };
+#define PI 3.14159265358979323846
+
+static gpdm_model *model;
+
+static void train_model(void)
+{
+    char why[512];
+    char **paths = NULL;
+    size_t np = 0;
+    train_set ts;
+    CHECK_EQ_INT(train_data_default_paths(STRIDE_TEST_DATA "/mocap", &paths, &np, why, sizeof why),
+                 0);
+    CHECK_EQ_INT(train_data_load((const char *const *)paths, np, &ts, why, sizeof why), 0);
+    train_data_free_paths(paths, np);
+    mat_blas_set_threads(1);
+    gpdm_train_opts o;
+    gpdm_train_opts_default(&o);
+    o.iters = CTL_TEST_ITERS;
+    gpdm_data data = {ts.y, ts.n, ts.d, ts.n, ts.starts, ts.nclips};
+    gpdm_train_report rep;
+    st_error err = {0};
+    CHECK_EQ_INT(gpdm_train(&data, &o, &model, &rep, &err), ST_OK);
+    if (model)
+        gpdm_model_set_layout(model, ts.layout);
+    train_data_free(&ts);
+}
+
+static ctl *make(ctl_mode mode, const terrain *t)
+{
+    ctl_config cfg;
+    ctl_config_default(&cfg);
+    cfg.mode = mode;
+    ctl *c = NULL;
+    st_error err = {0};
+    CHECK_EQ_INT(ctl_create(mode == CTL_MODE_IPM_ONLY ? NULL : model, t, &cfg, &c, &err), ST_OK);
+    return c;
+}
+
+static double mid_sole_dist(const double dof[SKEL_NDOF], int side, const double ref[3])
+{
+    skel_pose p;
+    skel_fk(dof, &p);
+    skel_foot f;
+    skel_foot_points(&p, side, &f);
+    double dx = 0.5 * (f.heel[0] + f.toe[0]) - ref[0], dz = 0.5 * (f.heel[2] + f.toe[2]) - ref[2];
+    return hypot(dx, dz);
+}
+
+/* A minute of straight walking: steps keep coming at the data's period, the character moves
+ * at walking speed, the stance foot stays where it was put. */
+static void test_walks_straight(ctl_mode mode)
+{
+    ctl *c = make(mode, NULL);
+    if (!c)
+        return;
+    int n = 36 * 60, switches = 0, nan = 0, stance = -1;
+    double ref[3] = {0}, drift_max = 0.0, drift_sum = 0.0;
+    int drift_n = 0;
+    ctl_frame f, first;
+    for (int i = 0; i < n; i++) {
+        CHECK_EQ_INT(ctl_step(c, &f), ST_OK);
+        if (i == 0)
+            first = f;
+        for (int k = 0; k < SKEL_NDOF; k++)
+            nan += !isfinite(f.dof[k]);
+        if (f.stance != stance) {
+            if (stance >= 0)
+                switches++;
+            stance = f.stance;
+            skel_pose p;
+            skel_fk(f.dof, &p);
+            skel_foot sf;
+            skel_foot_points(&p, stance, &sf);
+            for (int k = 0; k < 3; k++)
+                ref[k] = 0.5 * (sf.heel[k] + sf.toe[k]);
+        } else if (mode != CTL_MODE_GPDM_ONLY) {
+            double d = mid_sole_dist(f.dof, stance, ref);
+            drift_max = fmax(drift_max, d);
+            drift_sum += d;
+            drift_n++;
+        }
+    }
+    double dist = hypot(f.dof[SKEL_ROOT_X] - first.dof[SKEL_ROOT_X],
+                        f.dof[SKEL_ROOT_Z] - first.dof[SKEL_ROOT_Z]);
+    double period = 60.0 / (switches > 0 ? switches : 1);
+    printf("  mode %d: %d switches in 60 s (period %.3f s), %.1f m, stance drift mean %.2f max "
+           "%.2f mm, %llu governed, %llu recoveries\n",
+           (int)mode, switches, period, dist, 1e3 * drift_sum / (drift_n ? drift_n : 1),
+           1e3 * drift_max, (unsigned long long)f.governed, (unsigned long long)f.recoveries);
+    CHECK_EQ_INT(nan, 0);
+    CHECK(fabs(period - 0.59) <= 0.25 * 0.59);
+    CHECK(dist / 60.0 > 0.8 && dist / 60.0 < 1.5);
+    CHECK(f.step_index >= (uint64_t)switches);
+    if (mode == CTL_MODE_FULL) {
+        CHECK(f.recoveries == 0);
+        CHECK(drift_sum / drift_n < 0.003);
+        /* Heading stays on the commanded +Z. */
+        CHECK(fabs(f.heading) < 1e-9);
+        CHECK(fabs(f.dof[SKEL_ROOT_X]) < 1.0);
+    }
+    ctl_destroy(c);
+}
+
+static void test_full_straight(void)
+{
+    test_walks_straight(CTL_MODE_FULL);
+}
+
+static void test_ipm_only_straight(void)
+{
+    test_walks_straight(CTL_MODE_IPM_ONLY);
+}
+
+static void test_gpdm_only_straight(void)
+{
+    test_walks_straight(CTL_MODE_GPDM_ONLY);
+}
+
+/* Same model, seed and inputs: the same bits; reset gives the first frames again. */
+static void test_deterministic(void)
+{
+    ctl *a = make(CTL_MODE_FULL, NULL), *b = make(CTL_MODE_FULL, NULL);
+    if (!a || !b)
+        return;
+    ctl_frame fa, fb, keep[40];
+    int same = 1;
+    for (int i = 0; i < 36 * 20; i++) {
+        if (i == 100) {
+            ctl_set_heading(a, 2.0);
+            ctl_set_heading(b, 2.0);
+        }
+        if (i == 400) {
+            ctl_set_direction(a, 1.0, -1.0);
+            ctl_set_direction(b, 1.0, -1.0);
+        }
+        ctl_step(a, &fa);
+        ctl_step(b, &fb);
+        if (i < 40)
+            keep[i] = fa;
+        same &= memcmp(&fa, &fb, sizeof fa) == 0;
+    }
+    CHECK(same);
+    ctl_reset(a);
+    ctl_set_heading(a, 0.0);
+    int again = 1;
+    for (int i = 0; i < 40; i++) {
+        ctl_step(a, &fa);
+        again &= memcmp(fa.dof, keep[i].dof, sizeof fa.dof) == 0;
+    }
+    CHECK(again);
+    ctl_destroy(a);
+    ctl_destroy(b);
+}
+
+/* A 90 degree turn: the root turns toward the new heading by the rule's one sixth per frame
+ * once it starts, and ends within 10 degrees of it in a few steps; the walk goes on. */
+static void test_turn(void)
+{
+    ctl *c = make(CTL_MODE_FULL, NULL);
+    if (!c)
+        return;
+    ctl_frame f;
+    for (int i = 0; i < 36 * 5; i++)
+        ctl_step(c, &f);
+    double target = PI / 2.0;
+    ctl_set_heading(c, target);
+    int started = -1, settled = -1, rule_ok = 1;
+    double prev = f.heading;
+    for (int i = 0; i < 36 * 10; i++) {
+        ctl_step(c, &f);
+        double turn = f.heading - prev;
+        if (started < 0 && fabs(turn) > 1e-12) {
+            started = i;
+            /* First frame of the episode: one sixth of the whole difference (under the cap). */
+            rule_ok = fabs(turn - (target - prev) / 6.0) < 1e-9;
+        }
+        if (settled < 0 && fabs(heading_wrap(target - f.heading)) < 10.0 * PI / 180.0)
+            settled = i;
+        prev = f.heading;
+    }
+    printf("  90 degree turn: starts after %d frames, within 10 degrees after %.2f s\n", started,
+           settled / 36.0);
+    CHECK(started >= 0 && started < 36);
+    CHECK(rule_ok);
+    CHECK(settled > 0 && settled < 36 * 3);
+    CHECK(fabs(f.heading - target) < 1e-3);
+    CHECK(f.recoveries == 0);
+    ctl_destroy(c);
+}
+
+/* Stairs ahead: the root climbs. */
+static void test_stairs_climb(void)
+{
+    terrain t;
+    terrain_init_flat(&t);
+    terrain_feature ft = {0};
+    ft.kind = TERRAIN_STAIRS;
+    ft.u.stairs = (terrain_stairs){.x = 0.0, .z = 3.0, .heading = 0.0, .rise = 0.16, .run = 0.29,
+                                   .width = 2.0, .count = 6, .down = 0, .landing = 3.0};
+    st_error err;
+    CHECK_EQ_INT(terrain_add(&t, &ft, &err), ST_OK);
+    ctl *c = make(CTL_MODE_FULL, &t);
+    if (!c)
+        return;
+    ctl_frame f;
+    double ymax = 0.0;
+    for (int i = 0; i < 36 * 12; i++) {
+        CHECK_EQ_INT(ctl_step(c, &f), ST_OK);
+        ymax = fmax(ymax, f.foot_current[1]);
+    }
+    printf("  stairs: highest stance pivot %.2f m (top tread 0.96), %llu recoveries\n", ymax,
+           (unsigned long long)f.recoveries);
+    CHECK(ymax > 0.3);
+    ctl_destroy(c);
+}
+
+static void test_bad_input(void)
+{
+    ctl_config cfg;
+    ctl_config_default(&cfg);
+    ctl *c = NULL;
+    st_error err;
+    cfg.fps = 30.0;
+    CHECK_EQ_INT(ctl_create(model, NULL, &cfg, &c, &err), ST_ERANGE);
+    cfg.fps = 36.0;
+    CHECK_EQ_INT(ctl_create(NULL, NULL, &cfg, &c, &err), ST_EINVAL); /* full needs a model */
+    cfg.mode = (ctl_mode)7;
+    CHECK_EQ_INT(ctl_create(model, NULL, &cfg, &c, &err), ST_EINVAL);
+    c = make(CTL_MODE_FULL, NULL);
+    if (!c)
+        return;
+    CHECK_EQ_INT(ctl_set_direction(c, 0.0, 0.0), ST_EINVAL);
+    CHECK_EQ_INT(ctl_set_direction(c, NAN, 1.0), ST_EINVAL);
+    CHECK_EQ_INT(ctl_set_heading(c, INFINITY), ST_EINVAL);
+    ctl_frame f;
+    CHECK_EQ_INT(ctl_step(c, &f), ST_OK);
+    ctl_destroy(c);
+    ctl_destroy(NULL);
+}
+
+int main(void)
+{
+    train_model();
+    if (!model)
+        return 1;
+    RUN(test_bad_input);
+    RUN(test_full_straight);
+    RUN(test_ipm_only_straight);
+    RUN(test_gpdm_only_straight);
+    RUN(test_deterministic);
+    RUN(test_turn);
+    RUN(test_stairs_climb);
+    gpdm_model_free(model);
+    return test_summary();
+}
