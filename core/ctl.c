@@ -33,13 +33,28 @@
 
 #define CTL_PI 3.14159265358979323846
 
-static const double ctl_blend_tau = 0.08;  /* s: decay of offsets hidden at switches */
+static const double ctl_blend_tau = 0.08;  /* s: decay of pose offsets hidden at switches */
+static const double ctl_lift_tau = 0.15;   /* s: decay of the lifting foot's offset */
 static const double ctl_corr_tau = 0.06;   /* s: filter of the swing-foot correction */
 static const double ctl_clearance = 0.035; /* m: swing sole above terrain changes */
 static const double ctl_leg_buffer = 0.005;
+static const double ctl_heel_off = 0.03; /* m: data heel lift over which the stance foot rolls */
+
+struct ctl_shared {
+    const gpdm_model *model; /* NULL in ipm-only mode */
+    ctl_mode mode;
+    double model_fps;
+    ipm_params ip;
+    ipm_orbit orbit;
+    double start_feat[FEAT_DIM]; /* the first pose after reset: a training frame at a switch */
+    int start_stance;
+    gen_step first; /* the step generated from start_feat (full and gpdm-only modes) */
+};
 
 struct ctl {
     ctl_config cfg;
+    const ctl_shared *sh;
+    ctl_shared *own; /* sh when ctl_create made it (cfg.shared NULL) */
     const gpdm_model *model;
     const terrain *terr;
     gpdm_ws *ws;
@@ -47,7 +62,7 @@ struct ctl {
     ipm_params ip;
     ipm_orbit orbit;
     heading_params hp;
-    double start_feat[FEAT_DIM]; /* the first pose after reset: a training frame at a switch */
+    double start_feat[FEAT_DIM];
     int start_stance;
 
     /* state */
@@ -57,14 +72,16 @@ struct ctl {
     gen_step step;
     double blend[FEAT_DIM]; /* pose offset at the step start, decaying */
     double lock_ankle[2][3], lock_toe[2][3];
-    double lift[3];         /* swing ankle offset at lift-off, decaying */
-    double lift_ankle[2];   /* stance-end ankle angles of the lifting foot */
+    double stance_target[3];       /* this frame's stance ankle target (heel-off included) */
+    double end_com[3], end_vel[3]; /* predicted COM state at the end of the step */
+    double lift[3];                /* swing ankle offset at lift-off, decaying */
+    double lift_ankle[2];          /* stance-end ankle angles of the lifting foot */
     int lift_pending;
-    double corr[3];         /* filtered swing-foot correction toward the planned footstep */
+    double corr[3]; /* filtered swing-foot correction toward the planned footstep */
     int landed;
-    double land_y0;         /* swing ankle height at landing */
+    double land_y0; /* swing ankle height at landing */
     double land_ankle_dofs[2];
-    double swing_start[3];  /* ipm-only: where the swing foot lifted off */
+    double swing_start[3]; /* ipm-only: where the swing foot lifted off */
     uint64_t frames;
     uint64_t governed;   /* switches at which govern_speed acted */
     uint64_t recoveries; /* times recover_if_lost reset the pendulum */
@@ -78,6 +95,8 @@ void ctl_config_default(ctl_config *cfg)
     cfg->fps = 36.0;
     cfg->mode = CTL_MODE_FULL;
     cfg->seed = 0;
+    cfg->heel_off = 0;
+    cfg->shared = NULL;
 }
 
 static double smooth01(double u)
@@ -98,7 +117,7 @@ static double model_fps_of(const gpdm_model *m)
 
 /* The training pose to start from: the frame just after the second support switch of the
  * first clip (by the paper's rule), so that the first step is a whole one. */
-static void pick_start(ctl *c)
+static void pick_start(ctl_shared *c)
 {
     const gpdm_model *m = c->model;
     size_t n = m->n, end = m->nseg > 1 ? m->starts[1] : n;
@@ -173,6 +192,9 @@ static void place_next(ctl *c)
         foot_place(c->terr, c->m.dir, n);
     }
     ipm_set_next(&c->m, n);
+    /* The end-of-step state only changes at these events (no per-frame rotation of the
+     * pendulum), so it is predicted here once rather than every frame. */
+    ipm_predict_end(&c->m, c->end_com, c->end_vel);
 }
 
 static st_status new_step(ctl *c, const double start[FEAT_DIM], int stance)
@@ -201,7 +223,9 @@ void ctl_reset(ctl *c)
     c->gx = c->gz = 0.0;
     heading_init(&c->h, &c->hp, 0.0);
     int stance = c->model ? c->start_stance : SKEL_LEFT;
-    if (new_step(c, c->start_feat, stance) != ST_OK)
+    if (c->model)
+        c->step = c->sh->first;
+    else if (new_step(c, c->start_feat, stance) != ST_OK)
         c->step.k = (int)lround(c->ip.step_time * c->model_fps);
     double g0 = ground(c, 0.0, 0.0);
     ipm_init(&c->m, &c->ip, &c->orbit, 0.0, 0.0, g0, 0.0, stance, c->step.k / c->model_fps);
@@ -220,8 +244,56 @@ void ctl_reset(ctl *c)
     flat_foot_at(p, foot_yaw(dof, 1 - stance), c->lock_ankle[1 - stance], c->lock_toe[1 - stance]);
     memcpy(c->swing_start, p, sizeof p);
     c->lift_pending = 1;
-    c->lift_ankle[0] = dof[skel_joint(1 - stance == SKEL_LEFT ? SKEL_J_FOOT_L : SKEL_J_FOOT_R)->first_dof];
-    c->lift_ankle[1] = dof[skel_joint(1 - stance == SKEL_LEFT ? SKEL_J_FOOT_L : SKEL_J_FOOT_R)->first_dof + 1];
+    c->lift_ankle[0] =
+        dof[skel_joint(1 - stance == SKEL_LEFT ? SKEL_J_FOOT_L : SKEL_J_FOOT_R)->first_dof];
+    c->lift_ankle[1] =
+        dof[skel_joint(1 - stance == SKEL_LEFT ? SKEL_J_FOOT_L : SKEL_J_FOOT_R)->first_dof + 1];
+}
+
+st_status ctl_shared_create(const gpdm_model *model, ctl_mode mode, ctl_shared **out, st_error *err)
+{
+    if (!out)
+        return st_fail(err, ST_EINVAL, 0, "ctl_shared_create: NULL argument");
+    *out = NULL;
+    if (mode != CTL_MODE_FULL && mode != CTL_MODE_IPM_ONLY && mode != CTL_MODE_GPDM_ONLY)
+        return st_fail(err, ST_EINVAL, 0, "ctl_create: unknown mode %d", (int)mode);
+    if (!model && mode != CTL_MODE_IPM_ONLY)
+        return st_fail(err, ST_EINVAL, 0, "ctl_create: this mode needs a model");
+    if (model && (model->q != 4 || model->d != FEAT_DIM))
+        return st_fail(err, ST_EINVAL, 0,
+                       "ctl_create: model has %zu latent and %zu pose dimensions, want 4 and %d",
+                       model->q, model->d, FEAT_DIM);
+    ctl_shared *sh = calloc(1, sizeof *sh);
+    if (!sh)
+        return st_fail(err, ST_ENOMEM, 0, "ctl_create: out of memory");
+    sh->mode = mode;
+    sh->model = mode == CTL_MODE_IPM_ONLY ? NULL : model;
+    sh->model_fps = model_fps_of(model);
+    ipm_params_default(&sh->ip);
+    ipm_orbit_solve(&sh->ip, &sh->orbit);
+    if (sh->model) {
+        pick_start(sh);
+        gpdm_ws *ws = NULL;
+        st_status st = gpdm_ws_create(sh->model, &ws);
+        if (st == ST_OK)
+            st = gen_step_make(sh->model, ws, sh->start_feat, sh->start_stance, sh->model_fps,
+                               &sh->first);
+        gpdm_ws_free(ws);
+        if (st != ST_OK) {
+            free(sh);
+            return st_fail(err, st, 0, "ctl_create: the model failed to generate a step");
+        }
+    } else {
+        foot_neutral_features(sh->start_feat);
+        sh->start_stance = SKEL_LEFT;
+    }
+    *out = sh;
+    return ST_OK;
+}
+
+void ctl_shared_free(ctl_shared *sh)
+{
+    free(sh);
 }
 
 st_status ctl_create(const gpdm_model *model, const terrain *terr, const ctl_config *cfg, ctl **out,
@@ -232,33 +304,37 @@ st_status ctl_create(const gpdm_model *model, const terrain *terr, const ctl_con
     *out = NULL;
     if (!(cfg->fps >= 36.0 && cfg->fps <= 120.0))
         return st_fail(err, ST_ERANGE, 0, "ctl_create: fps %g outside 36..120", cfg->fps);
-    if (cfg->mode != CTL_MODE_FULL && cfg->mode != CTL_MODE_IPM_ONLY &&
-        cfg->mode != CTL_MODE_GPDM_ONLY)
-        return st_fail(err, ST_EINVAL, 0, "ctl_create: unknown mode %d", (int)cfg->mode);
-    if (!model && cfg->mode != CTL_MODE_IPM_ONLY)
-        return st_fail(err, ST_EINVAL, 0, "ctl_create: this mode needs a model");
-    if (model && (model->q != 4 || model->d != FEAT_DIM))
-        return st_fail(err, ST_EINVAL, 0,
-                       "ctl_create: model has %zu latent and %zu pose dimensions, want 4 and %d",
-                       model->q, model->d, FEAT_DIM);
+    ctl_shared *own = NULL;
+    const ctl_shared *sh = cfg->shared;
+    if (sh && (sh->mode != cfg->mode || (sh->model && sh->model != model)))
+        return st_fail(err, ST_EINVAL, 0, "ctl_create: shared data of another model or mode");
+    if (!sh) {
+        st_status st = ctl_shared_create(model, cfg->mode, &own, err);
+        if (st != ST_OK)
+            return st;
+        sh = own;
+    }
     ctl *c = calloc(1, sizeof *c);
-    if (!c)
+    if (!c) {
+        ctl_shared_free(own);
         return st_fail(err, ST_ENOMEM, 0, "ctl_create: out of memory");
+    }
     c->cfg = *cfg;
-    c->model = cfg->mode == CTL_MODE_IPM_ONLY ? NULL : model;
+    c->sh = sh;
+    c->own = own;
+    c->model = sh->model;
     c->terr = terr;
-    c->model_fps = model_fps_of(model);
+    c->model_fps = sh->model_fps;
+    c->ip = sh->ip;
+    c->orbit = sh->orbit;
+    memcpy(c->start_feat, sh->start_feat, sizeof c->start_feat);
+    c->start_stance = sh->start_stance;
     if (c->model && gpdm_ws_create(c->model, &c->ws) != ST_OK) {
+        ctl_shared_free(own);
         free(c);
         return st_fail(err, ST_ENOMEM, 0, "ctl_create: out of memory");
     }
-    ipm_params_default(&c->ip);
-    ipm_orbit_solve(&c->ip, &c->orbit);
     heading_params_for_fps(&c->hp, cfg->fps);
-    if (c->model)
-        pick_start(c);
-    else
-        foot_neutral_features(c->start_feat);
     ctl_reset(c);
     *out = c;
     return ST_OK;
@@ -269,6 +345,7 @@ void ctl_destroy(ctl *c)
     if (!c)
         return;
     gpdm_ws_free(c->ws);
+    ctl_shared_free(c->own);
     free(c);
 }
 
@@ -334,14 +411,15 @@ static int ankle_dof(int side)
 /* The step time is the GPDM's, not the pendulum's, so nothing in the pendulum itself stops a
  * disturbed walk (a reversal, a late footstep) from speeding up or stalling step after step;
  * foot placement alone, capped at step_max, cannot brake a fixed-time step. At each switch,
- * a sagittal speed outside +-15% of the orbit's is pulled half-way back into the band (the
- * effect of a stance-ankle torque the point-mass model lacks). Counted in c->governed. */
+ * a sagittal speed outside +-30% of the orbit's is pulled half-way back into the band (the
+ * effect of a stance-ankle torque the point-mass model lacks). A narrower band fought the
+ * foot placement and made the steps alternate long and short. Counted in c->governed. */
 static void govern_speed(ctl *c)
 {
     double v[3], h[2] = {sin(c->m.frame_yaw), cos(c->m.frame_yaw)};
     ipm_com_velocity(&c->m, v);
     double vs = v[0] * h[0] + v[2] * h[1], ref = c->orbit.v_switch;
-    double lo = 0.85 * ref, hi = 1.15 * ref, want = vs;
+    double lo = 0.7 * ref, hi = 1.3 * ref, want = vs;
     if (vs > hi)
         want = vs - 0.5 * (vs - hi);
     else if (vs < lo)
@@ -422,8 +500,7 @@ static st_status do_switch(ctl *c, const double last_dof[SKEL_NDOF])
  * the root, put on the COM predicted for the landing time. */
 static void natural_landing(const ctl *c, double out[3])
 {
-    double ce[3], ve[3];
-    ipm_predict_end(&c->m, ce, ve);
+    const double *ce = c->end_com, *ve = c->end_vel;
     double back = (c->step.k - c->step.land) / c->model_fps;
     double dof[SKEL_NDOF], a[3], t[3];
     feat_frame_to_dof(c->step.feat[c->step.land], 0.0, 0.0, 0.0, dof);
@@ -433,6 +510,34 @@ static void natural_landing(const ctl *c, double out[3])
     out[0] = ce[0] - ve[0] * back + cy * a[0] + sy * a[2];
     out[2] = ce[2] - ve[2] * back - sy * a[0] + cy * a[2];
     out[1] = ce[1] - ve[1] * back + a[1] - dof[SKEL_ROOT_Y];
+}
+
+/* The knee cannot over-extend: where a locked foot is out of the leg's reach from the COM
+ * height (double support at the end of a long step, a lower tread), the root goes down just
+ * enough for the leg to reach it, minus the IK buffer. Feet checked: the stance foot, and the
+ * swing foot once it has landed. */
+static void lower_root_to_reach(const ctl *c, double dof[SKEL_NDOF], int stance)
+{
+    skel_pose p;
+    skel_fk(dof, &p);
+    double reach = skel_thigh_length() + skel_shin_length() - 2.0 * ctl_leg_buffer, drop = 0.0;
+    double wsw = c->landed ? 1.0 : 0.0;
+    double next_ankle[3] = {c->m.next[0], c->m.next[1] + skel_ankle_height(), c->m.next[2]};
+    for (int side = 0; side < 2; side++) {
+        double w = side == stance ? 1.0 : wsw;
+        if (w <= 0.0)
+            continue;
+        const double *a = side == stance ? c->stance_target
+                          : c->landed    ? c->lock_ankle[side]
+                                         : next_ankle;
+        const double *hip = p.pos[side == SKEL_LEFT ? SKEL_J_FEMUR_L : SKEL_J_FEMUR_R];
+        double dh2 = (hip[0] - a[0]) * (hip[0] - a[0]) + (hip[2] - a[2]) * (hip[2] - a[2]);
+        if (dh2 >= reach * reach)
+            continue; /* beyond any height: the IK clamps */
+        double ymax = a[1] + sqrt(reach * reach - dh2);
+        drop = fmax(drop, w * (hip[1] - ymax));
+    }
+    dof[SKEL_ROOT_Y] -= drop;
 }
 
 /* Composes the constrained pose of the current frame into out->dof. */
@@ -453,9 +558,21 @@ static void synthesize(ctl *c, double dt, ctl_frame *out)
     }
     feat_frame_to_dof(f, com[0], com[2], c->h.yaw, dof);
     dof[SKEL_ROOT_Y] = com[1];
-
-    /* Stance foot: exact and flat. */
-    leg_reach(dof, stance, c->lock_ankle[stance], ctl_leg_buffer);
+    /* Stance foot: locked. Flat, or, late in the stance when the data lifts its heel, rolling
+     * over the locked toe point as the data's foot does (the toe stays exactly put; without
+     * the heel-off the rear leg is too short at the switch and the pelvis must dip). */
+    double st_target[3];
+    memcpy(st_target, c->lock_ankle[stance], sizeof st_target);
+    if (c->cfg.heel_off && c->cfg.mode != CTL_MODE_IPM_ONLY && u > 0.5 * c->step.k) {
+        double an[3], tn[3], hn[3];
+        leg_points(dof, stance, an, hn, tn);
+        double w = smooth01((hn[1] - tn[1]) / ctl_heel_off);
+        for (int k = 0; k < 3; k++)
+            st_target[k] += w * (c->lock_toe[stance][k] + an[k] - tn[k] - st_target[k]);
+    }
+    memcpy(c->stance_target, st_target, sizeof st_target);
+    lower_root_to_reach(c, dof, stance);
+    leg_reach(dof, stance, st_target, ctl_leg_buffer);
     leg_point_foot(dof, stance, c->lock_toe[stance]);
 
     /* Swing foot. */
@@ -468,7 +585,7 @@ static void synthesize(ctl *c, double dt, ctl_frame *out)
             c->lift[k] = c->lock_ankle[sw][k] - a_nat[k];
         c->lift_pending = 0;
     }
-    double wl = exp(-c->m.t / ctl_blend_tau);
+    double wl = exp(-c->m.t / ctl_lift_tau);
     if (!c->landed) {
         double P[3] = {c->m.next[0], c->m.next[1] + ah, c->m.next[2]};
         double s = u / land;
@@ -493,7 +610,8 @@ static void synthesize(ctl *c, double dt, ctl_frame *out)
         /* Clearance: over a terrain change the sole stays above everything it passes. */
         double g_hi = foot_swept_height(c->terr, target, c->m.dir);
         double g_lo = fmin(c->swing_start[1], c->m.next[1]);
-        double margin = g_hi > g_lo + 1e-3 ? ctl_clearance * (1.0 - smooth01((s - 0.8) / 0.2)) : 0.0;
+        double margin =
+            g_hi > g_lo + 1e-3 ? ctl_clearance * (1.0 - smooth01((s - 0.8) / 0.2)) : 0.0;
         double floor_y = fmax(g_hi, ground(c, target[0], target[2])) + ah + margin;
         if (s < 1.0 && target[1] < floor_y)
             target[1] = floor_y;

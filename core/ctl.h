@@ -18,6 +18,7 @@
 typedef struct gpdm_model gpdm_model; /* core/gpdm.h; shared, read-only */
 typedef struct terrain terrain;       /* core/terrain.h */
 typedef struct ctl ctl;
+typedef struct ctl_shared ctl_shared;
 
 typedef enum ctl_mode {
     CTL_MODE_FULL = 0,  /* IPM + GPDM + constrained synthesis (the method) */
@@ -29,6 +30,10 @@ typedef struct ctl_config {
     double fps;    /* output frame rate, 36..120 */
     ctl_mode mode; /* CTL_MODE_FULL by default */
     uint64_t seed; /* for any randomised choice; 0 is a valid seed */
+    int heel_off;  /* 1: the stance foot rolls over its toe late in the stance (off by default) */
+    /* Per-model precomputation (ctl_shared_create) for this mode, or NULL: then ctl_create
+     * computes its own (a few milliseconds: servers create it once and pass it here). */
+    const ctl_shared *shared;
 } ctl_config;
 
 /* Everything a client or test needs about one output frame. */
@@ -52,9 +57,18 @@ typedef struct ctl_frame {
 
 void ctl_config_default(ctl_config *cfg);
 
+/* What every controller of one model and mode shares, computed once and read-only: the
+ * pendulum's periodic orbit (a bisection over many integrations), the start pose and its
+ * first generated step. model may be NULL only for CTL_MODE_IPM_ONLY. The model must outlive
+ * it, and it must outlive every controller created with it. */
+st_status ctl_shared_create(const gpdm_model *model, ctl_mode mode, ctl_shared **out,
+                            st_error *err);
+void ctl_shared_free(ctl_shared *sh);
+
 /* Creates a controller. model may be NULL only in CTL_MODE_IPM_ONLY; terr may be NULL (flat
- * ground). The controller keeps pointers to model and terr: both must outlive it (the server
- * owns terrain per session and calls ctl_set_terrain when it changes). */
+ * ground). With cfg->shared, its model and mode must be the ones given here. The controller keeps
+ * pointers to model and terr: both must outlive it (the server owns terrain per session and calls
+ * ctl_set_terrain when it changes). */
 st_status ctl_create(const gpdm_model *model, const terrain *terr, const ctl_config *cfg, ctl **out,
                      st_error *err);
 void ctl_destroy(ctl *c);

@@ -22,7 +22,8 @@ void foot_place(const terrain *t, double dir, double next[3])
         int j = i;
         while (j + 1 < FOOT_SCAN && fabs(h[j + 1] - h[i]) < 1e-3)
             j++;
-        int lo_s = 40 - (int)lround(FOOT_HEEL_BACK * 100), hi_s = 40 + (int)lround(FOOT_TOE_AHEAD * 100);
+        int lo_s = 40 - (int)lround(FOOT_HEEL_BACK * 100),
+            hi_s = 40 + (int)lround(FOOT_TOE_AHEAD * 100);
         int cover = (j < hi_s ? j : hi_s) - (i > lo_s ? i : lo_s);
         if (cover > best_cover) {
             best_cover = cover;

@@ -81,8 +81,11 @@ st_status gen_step_make(const gpdm_model *m, gpdm_ws *ws, const double start[FEA
     /* Landing of the swing foot (a few frames before the other foot's toe-off): the first
      * frame of the step's later part with its heel down and the foot all but still in the
      * world (its motion relative to the root cancels the root's). */
-    int sw = 1 - stance, land = k;
-    for (int t = k / 3; t < k; t++) {
+    int sw = 1 - stance, land = k, peak = 0;
+    for (int t = 1; t <= k; t++)
+        if (heel[t][sw] > heel[peak][sw])
+            peak = t; /* landing comes after the swing's highest point */
+    for (int t = peak > k / 3 ? peak : k / 3; t < k; t++) {
         const double *f = out->feat[t];
         double vx = (hz[t + 1][sw][0] - hz[t][sw][0]) * fps + f[FEAT_VEL_LAT];
         double vz = (hz[t + 1][sw][1] - hz[t][sw][1]) * fps + f[FEAT_VEL_FWD];

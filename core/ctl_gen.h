@@ -22,8 +22,8 @@ enum {
 /* A toe "rises" when it goes up by more than GEN_RISE in a model frame (m): the flat stance
  * toe wobbles by a millimetre, toe-off lifts it by centimetres. A swing foot has landed when
  * heel is within GEN_LAND of the ground and it moves slower than GEN_LAND_SPEED. */
-#define GEN_RISE 0.002
-#define GEN_LAND 0.015
+#define GEN_RISE       0.002
+#define GEN_LAND       0.015
 #define GEN_LAND_SPEED 0.5 /* m/s */
 
 typedef struct gen_step {

@@ -180,3 +180,15 @@ void leg_foot(const double dof[SKEL_NDOF], int side, double ankle[3], double toe
     memcpy(ankle, f.ankle, sizeof f.ankle);
     memcpy(toe, f.toe, sizeof f.toe);
 }
+
+void leg_points(const double dof[SKEL_NDOF], int side, double ankle[3], double heel[3],
+                double toe[3])
+{
+    skel_pose p;
+    skel_fk(dof, &p);
+    skel_foot f;
+    skel_foot_points(&p, side, &f);
+    memcpy(ankle, f.ankle, sizeof f.ankle);
+    memcpy(heel, f.heel, sizeof f.heel);
+    memcpy(toe, f.toe, sizeof f.toe);
+}

@@ -20,6 +20,10 @@ double leg_reach(double dof[SKEL_NDOF], int side, const double target[3], double
  * two-unknown Gauss-Newton on forward kinematics of the foot. Returns the toe error (m). */
 double leg_point_foot(double dof[SKEL_NDOF], int side, const double toe_target[3]);
 
+/* The ankle, heel and toe points of `side` in the pose. */
+void leg_points(const double dof[SKEL_NDOF], int side, double ankle[3], double heel[3],
+                double toe[3]);
+
 /* The ankle and toe point of `side` in the pose. */
 void leg_foot(const double dof[SKEL_NDOF], int side, double ankle[3], double toe[3]);
 

@@ -19,7 +19,7 @@ void ipm_params_default(ipm_params *p)
     p->step_time = 0.59;
     p->step_width = 0.15;
     p->max_turn = IPM_PI / 4.0;
-    p->substep = 1.0 / 720.0;
+    p->substep = 1.0 / 240.0;
     p->step_min = 0.15;
     p->step_max = 0.95;
     p->rigid = 0;
@@ -486,9 +486,9 @@ double ipm_plan(ipm *m)
     double ahead = (c[0] - m->pivot[0]) * h[0] + (c[2] - m->pivot[2]) * h[1];
     double d = clampd(ahead - x0, m->p.step_min, m->p.step_max);
     /* The cap on the step must not put the foot under or behind the COM: a fast COM (after a
-     * disturbance) then vaults the next pivot faster still. Keep it at least half an orbit
-     * step ahead of the COM, even if the step gets longer than step_max. */
-    if (ahead - d > -0.5 * o->half)
+     * disturbance) then vaults the next pivot faster still. When the cap binds, keep the foot
+     * at least half an orbit step ahead of the COM, even if the step gets longer. */
+    if (d >= m->p.step_max && ahead - d > -0.5 * o->half)
         d = ahead + 0.5 * o->half;
     x0 = ahead - d;
     /* Lateral, dead-beat on the end velocity: the next stance is the other foot; a left

@@ -157,6 +157,13 @@ st_status srv_run(const srv_config *cfg, st_error *err)
         free(srv);
         return st_fail(err, ST_ENOMEM, 0, "out of memory");
     }
+    /* Once here, not per connection: it costs milliseconds, on the service thread. */
+    rc = ctl_shared_create(cfg->model, cfg->mode, &srv->shared, err);
+    if (rc != ST_OK) {
+        srv_ipmap_free(&srv->ipmap);
+        free(srv);
+        return rc;
+    }
     srv->start_ns = srv_clock_ns();
     struct timespec ts;
     clock_gettime(CLOCK_REALTIME, &ts);
@@ -272,6 +279,7 @@ out_early:
 out:
     the_server = NULL;
     srv_ipmap_free(&srv->ipmap);
+    ctl_shared_free(srv->shared);
     free(srv);
     return rc;
 }

@@ -20,6 +20,7 @@ struct srv_sim;
 
 typedef struct srv_server {
     srv_config cfg;
+    ctl_shared *shared; /* per-model controller precomputation, made once at start */
     struct lws_context *ctx;
     struct srv_sim *sim;
     srv_metrics metrics;

@@ -171,6 +171,7 @@ static void on_established(srv_server *srv, struct lws *wsi, ws_pss *pss)
     cc.fps = srv->cfg.fps;
     cc.mode = srv->cfg.mode;
     cc.seed = s->seed;
+    cc.shared = srv->shared;
     st_error err = {0, ""};
     if (ctl_create(srv->cfg.model, &s->terr_live, &cc, &s->c, &err) != ST_OK) {
         lwsl_err("session %s: controller: %s\n", s->sid, err.msg);

@@ -216,8 +216,15 @@ static void test_stairs_climb(void)
     terrain_init_flat(&t);
     terrain_feature ft = {0};
     ft.kind = TERRAIN_STAIRS;
-    ft.u.stairs = (terrain_stairs){.x = 0.0, .z = 3.0, .heading = 0.0, .rise = 0.16, .run = 0.29,
-                                   .width = 2.0, .count = 6, .down = 0, .landing = 3.0};
+    ft.u.stairs = (terrain_stairs){.x = 0.0,
+                                   .z = 3.0,
+                                   .heading = 0.0,
+                                   .rise = 0.16,
+                                   .run = 0.29,
+                                   .width = 2.0,
+                                   .count = 6,
+                                   .down = 0,
+                                   .landing = 3.0};
     st_error err;
     CHECK_EQ_INT(terrain_add(&t, &ft, &err), ST_OK);
     ctl *c = make(CTL_MODE_FULL, &t);
