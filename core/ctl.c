@@ -72,10 +72,12 @@ struct ctl {
     gen_step step;
     double blend[FEAT_DIM]; /* pose offset at the step start, decaying */
     double lock_ankle[2][3], lock_toe[2][3];
-    double stance_target[3];       /* this frame's stance ankle target (heel-off included) */
-    double end_com[3], end_vel[3]; /* predicted COM state at the end of the step */
-    double lift[3];                /* swing ankle offset at lift-off, decaying */
-    double lift_ankle[2];          /* stance-end ankle angles of the lifting foot */
+    double stance_target[3];          /* this frame's stance ankle target (heel-off included) */
+    double end_com[3], end_vel[3];    /* predicted COM state at the end of the step */
+    double land_off[3];               /* see step_prepare */
+    double lift[3];                   /* swing ankle offset at lift-off, decaying */
+    double lift_lock[3], lift_toe[3]; /* where the lifting foot stood */
+    double lift_ankle[2];             /* stance-end ankle angles of the lifting foot */
     int lift_pending;
     double corr[3]; /* filtered swing-foot correction toward the planned footstep */
     int landed;
@@ -210,6 +212,8 @@ static st_status new_step(ctl *c, const double start[FEAT_DIM], int stance)
     return gen_step_make(c->model, c->ws, start, stance, c->model_fps, &c->step);
 }
 
+static void step_prepare(ctl *c);
+
 void ctl_reset(ctl *c)
 {
     memset(c->blend, 0, sizeof c->blend);
@@ -227,6 +231,7 @@ void ctl_reset(ctl *c)
         c->step = c->sh->first;
     else if (new_step(c, c->start_feat, stance) != ST_OK)
         c->step.k = (int)lround(c->ip.step_time * c->model_fps);
+    step_prepare(c);
     double g0 = ground(c, 0.0, 0.0);
     ipm_init(&c->m, &c->ip, &c->orbit, 0.0, 0.0, g0, 0.0, stance, c->step.k / c->model_fps);
     c->m.pending_dir = 0.0;
@@ -478,6 +483,7 @@ static st_status do_switch(ctl *c, const double last_dof[SKEL_NDOF])
     st_status s = new_step(c, end, st);
     if (s != ST_OK)
         return s;
+    step_prepare(c);
     if (c->cfg.mode != CTL_MODE_IPM_ONLY)
         for (int d = 0; d < FEAT_DIM; d++)
             c->blend[d] = end[d] - c->step.feat[0][d] + c->blend[d] * exp(-c->m.t / ctl_blend_tau);
@@ -500,16 +506,38 @@ static st_status do_switch(ctl *c, const double last_dof[SKEL_NDOF])
  * the root, put on the COM predicted for the landing time. */
 static void natural_landing(const ctl *c, double out[3])
 {
-    const double *ce = c->end_com, *ve = c->end_vel;
+    const double *ce = c->end_com, *ve = c->end_vel, *a = c->land_off;
     double back = (c->step.k - c->step.land) / c->model_fps;
-    double dof[SKEL_NDOF], a[3], t[3];
-    feat_frame_to_dof(c->step.feat[c->step.land], 0.0, 0.0, 0.0, dof);
-    leg_foot(dof, 1 - c->step.stance, a, t);
     double yaw = c->h.turning ? c->h.target : c->h.yaw;
     double cy = cos(yaw), sy = sin(yaw);
     out[0] = ce[0] - ve[0] * back + cy * a[0] + sy * a[2];
     out[2] = ce[2] - ve[2] * back - sy * a[0] + cy * a[2];
-    out[1] = ce[1] - ve[1] * back + a[1] - dof[SKEL_ROOT_Y];
+    out[1] = ce[1] - ve[1] * back + a[1];
+}
+
+/* Per-step constant of natural_landing: the landing pose's swing ankle relative to the root,
+ * in the heading frame. */
+static void step_prepare(ctl *c)
+{
+    if (c->cfg.mode == CTL_MODE_IPM_ONLY)
+        return;
+    double dof[SKEL_NDOF], t[3];
+    feat_frame_to_dof(c->step.feat[c->step.land], 0.0, 0.0, 0.0, dof);
+    leg_foot(dof, 1 - c->step.stance, c->land_off, t);
+    c->land_off[1] -= dof[SKEL_ROOT_Y];
+}
+
+/* A knee direction between the pose's own (w = 0) and the locked foot's forward direction
+ * (w = 1): blending it at landing and lift-off keeps the knee from flipping in one frame. */
+static void blend_pole(const double dof[SKEL_NDOF], int side, const double ankle[3],
+                       const double toe[3], double w, double pole[3])
+{
+    double nat[3], fw[3] = {toe[0] - ankle[0], 0.0, toe[2] - ankle[2]};
+    leg_knee_dir(dof, side, nat);
+    double nn = sqrt(nat[0] * nat[0] + nat[1] * nat[1] + nat[2] * nat[2]);
+    double nf = sqrt(fw[0] * fw[0] + fw[2] * fw[2]);
+    for (int k = 0; k < 3; k++)
+        pole[k] = (1.0 - w) * (nn > 1e-9 ? nat[k] / nn : 0.0) + w * (nf > 1e-9 ? fw[k] / nf : 0.0);
 }
 
 /* The knee cannot over-extend: where a locked foot is out of the leg's reach from the COM
@@ -519,7 +547,8 @@ static void natural_landing(const ctl *c, double out[3])
 static void lower_root_to_reach(const ctl *c, double dof[SKEL_NDOF], int stance)
 {
     skel_pose p;
-    skel_fk(dof, &p);
+    skel_fk_chain(dof, SKEL_J_FEMUR_L, &p);
+    skel_fk_chain(dof, SKEL_J_FEMUR_R, &p);
     double reach = skel_thigh_length() + skel_shin_length() - 2.0 * ctl_leg_buffer, drop = 0.0;
     double wsw = c->landed ? 1.0 : 0.0;
     double next_ankle[3] = {c->m.next[0], c->m.next[1] + skel_ankle_height(), c->m.next[2]};
@@ -572,7 +601,12 @@ static void synthesize(ctl *c, double dt, ctl_frame *out)
     }
     memcpy(c->stance_target, st_target, sizeof st_target);
     lower_root_to_reach(c, dof, stance);
-    leg_reach(dof, stance, st_target, ctl_leg_buffer);
+    /* The knee points along the locked foot: when the root turns over a planted foot, the leg
+     * twists at the hip with it instead of asking the ankle for more twist than it has. */
+    double pole[3] = {c->lock_toe[stance][0] - c->lock_ankle[stance][0], 0.0,
+                      c->lock_toe[stance][2] - c->lock_ankle[stance][2]};
+    leg_reach(dof, stance, st_target, pole, ctl_leg_buffer);
+    double pole_sw[3];
     leg_point_foot(dof, stance, c->lock_toe[stance]);
 
     /* Swing foot. */
@@ -581,6 +615,8 @@ static void synthesize(ctl *c, double dt, ctl_frame *out)
     double ah = skel_ankle_height();
     int land = c->step.land > 0 ? c->step.land : 1;
     if (c->lift_pending) {
+        memcpy(c->lift_lock, c->lock_ankle[sw], sizeof c->lift_lock);
+        memcpy(c->lift_toe, c->lock_toe[sw], sizeof c->lift_toe);
         for (int k = 0; k < 3; k++)
             c->lift[k] = c->lock_ankle[sw][k] - a_nat[k];
         c->lift_pending = 0;
@@ -632,14 +668,16 @@ static void synthesize(ctl *c, double dt, ctl_frame *out)
         double w = smooth01(k1);
         memcpy(target, c->lock_ankle[sw], sizeof target);
         target[1] = (1.0 - w) * c->land_y0 + w * c->lock_ankle[sw][1];
-        leg_reach(dof, sw, target, ctl_leg_buffer);
+        blend_pole(dof, sw, c->lock_ankle[sw], c->lock_toe[sw], w, pole_sw);
+        leg_reach(dof, sw, target, pole_sw, ctl_leg_buffer);
         double natural[2] = {dof[ankle_dof(sw)], dof[ankle_dof(sw) + 1]};
         leg_point_foot(dof, sw, c->lock_toe[sw]);
         for (int k = 0; k < 2; k++)
             dof[ankle_dof(sw) + k] = (1.0 - w) * natural[k] + w * dof[ankle_dof(sw) + k];
         out->contact[sw] = 1;
     } else {
-        leg_reach(dof, sw, target, ctl_leg_buffer);
+        blend_pole(dof, sw, c->lift_lock, c->lift_toe, wl, pole_sw);
+        leg_reach(dof, sw, target, pole_sw, ctl_leg_buffer);
         if (c->cfg.mode == CTL_MODE_IPM_ONLY) {
             double tt[3] = {target[0] + foot_toe_reach() * sin(c->h.yaw), target[1] - ah,
                             target[2] + foot_toe_reach() * cos(c->h.yaw)};

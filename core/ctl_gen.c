@@ -11,7 +11,8 @@ static void heights(const double f[FEAT_DIM], double toe[2], double ankle[2], do
     double dof[SKEL_NDOF];
     feat_frame_to_dof(f, 0.0, 0.0, 0.0, dof);
     skel_pose p;
-    skel_fk(dof, &p);
+    skel_fk_chain(dof, SKEL_J_TOES_L, &p);
+    skel_fk_chain(dof, SKEL_J_TOES_R, &p);
     for (int side = 0; side < 2; side++) {
         skel_foot sf;
         skel_foot_points(&p, side, &sf);
@@ -29,7 +30,8 @@ void gen_foot_heights(const double f[FEAT_DIM], double *hl, double *hr)
     double dof[SKEL_NDOF];
     feat_frame_to_dof(f, 0.0, 0.0, 0.0, dof); /* heights do not depend on x, z or yaw */
     skel_pose p;
-    skel_fk(dof, &p);
+    skel_fk_chain(dof, SKEL_J_TOES_L, &p);
+    skel_fk_chain(dof, SKEL_J_TOES_R, &p);
     skel_foot sf;
     skel_foot_points(&p, SKEL_LEFT, &sf);
     *hl = sf.toe[1];

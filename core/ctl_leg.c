@@ -52,13 +52,14 @@ static void set_joint_from_rotation(double dof[SKEL_NDOF], int j, const double R
         dof[jd->first_dof + i] = ang[skel_dof(jd->first_dof + i)->axis];
 }
 
-double leg_reach(double dof[SKEL_NDOF], int side, const double target[3], double buffer)
+double leg_reach(double dof[SKEL_NDOF], int side, const double target[3], const double *pole,
+                 double buffer)
 {
     leg_idx l = leg_of(side);
     double err = 0.0;
     for (int it = 0; it < 4; it++) {
         skel_pose p;
-        skel_fk(dof, &p);
+        skel_fk_chain(dof, l.toes, &p);
         double e[3];
         for (int k = 0; k < 3; k++)
             e[k] = p.pos[l.foot][k] - target[k];
@@ -66,7 +67,7 @@ double leg_reach(double dof[SKEL_NDOF], int side, const double target[3], double
         if (err < 1e-6)
             break;
         ik_result r;
-        if (ik_two_bone(p.pos[l.femur], p.pos[l.tibia], p.pos[l.foot], target, NULL, buffer, &r) !=
+        if (ik_two_bone(p.pos[l.femur], p.pos[l.tibia], p.pos[l.foot], target, pole, buffer, &r) !=
             0)
             break;
         double keep[4] = {dof[l.hip], dof[l.hip + 1], dof[l.hip + 2], dof[l.knee]};
@@ -127,7 +128,7 @@ double leg_point_foot(double dof[SKEL_NDOF], int side, const double toe_target[3
 {
     leg_idx l = leg_of(side);
     skel_pose p;
-    skel_fk(dof, &p);
+    skel_fk_chain(dof, l.toes, &p);
     double a[2] = {dof[l.ankle], dof[l.ankle + 1]}, toe[3], err = 0.0;
     for (int it = 0; it < 5; it++) {
         toe_for(dof, &l, &p, a, toe);
@@ -174,7 +175,7 @@ double leg_point_foot(double dof[SKEL_NDOF], int side, const double toe_target[3
 void leg_foot(const double dof[SKEL_NDOF], int side, double ankle[3], double toe[3])
 {
     skel_pose p;
-    skel_fk(dof, &p);
+    skel_fk_chain(dof, leg_of(side).toes, &p);
     skel_foot f;
     skel_foot_points(&p, side, &f);
     memcpy(ankle, f.ankle, sizeof f.ankle);
@@ -185,10 +186,30 @@ void leg_points(const double dof[SKEL_NDOF], int side, double ankle[3], double h
                 double toe[3])
 {
     skel_pose p;
-    skel_fk(dof, &p);
+    skel_fk_chain(dof, leg_of(side).toes, &p);
     skel_foot f;
     skel_foot_points(&p, side, &f);
     memcpy(ankle, f.ankle, sizeof f.ankle);
     memcpy(heel, f.heel, sizeof f.heel);
     memcpy(toe, f.toe, sizeof f.toe);
+}
+
+void leg_knee_dir(const double dof[SKEL_NDOF], int side, double out[3])
+{
+    leg_idx l = leg_of(side);
+    skel_pose p;
+    skel_fk_chain(dof, l.toes, &p);
+    double u[3], k[3], n = 0.0, d = 0.0;
+    for (int i = 0; i < 3; i++) {
+        u[i] = p.pos[l.foot][i] - p.pos[l.femur][i];
+        k[i] = p.pos[l.tibia][i] - p.pos[l.femur][i];
+        n += u[i] * u[i];
+    }
+    n = n > 0.0 ? sqrt(n) : 1.0;
+    for (int i = 0; i < 3; i++) {
+        u[i] /= n;
+        d += k[i] * u[i];
+    }
+    for (int i = 0; i < 3; i++)
+        out[i] = k[i] - d * u[i];
 }

@@ -9,16 +9,22 @@
 #include "skel.h"
 
 /* Moves the hip (3 DOFs) and knee (1 DOF) of `side` so that its ankle reaches target (world),
- * keeping the knee's bend plane from the pose: analytic two-bone IK (core/ik), turned into
+ * with the knee toward pole (world direction; NULL: the knee's bend plane from the pose), by
+ * analytic two-bone IK (core/ik), turned into
  * joint angles and repeated (at most 4 times) until the ankle is within 1e-6 m, since the
  * single-axis knee makes one pass approximate. Out-of-reach targets are pulled in to the
  * reach minus `buffer`. Returns the final ankle error (m). */
-double leg_reach(double dof[SKEL_NDOF], int side, const double target[3], double buffer);
+double leg_reach(double dof[SKEL_NDOF], int side, const double target[3], const double *pole,
+                 double buffer);
 
 /* Sets the ankle's two DOFs (flex, twist) of `side` so that the foot's toe point
  * (skel_foot_points) goes as near as it can to toe_target (world) with the ankle where it is:
  * two-unknown Gauss-Newton on forward kinematics of the foot. Returns the toe error (m). */
 double leg_point_foot(double dof[SKEL_NDOF], int side, const double toe_target[3]);
+
+/* Where the knee of `side` points in the pose: its offset from the hip-ankle line (world,
+ * not normalised; zero for a straight leg). */
+void leg_knee_dir(const double dof[SKEL_NDOF], int side, double out[3]);
 
 /* The ankle, heel and toe points of `side` in the pose. */
 void leg_points(const double dof[SKEL_NDOF], int side, double ankle[3], double heel[3],

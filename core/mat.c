@@ -127,6 +127,12 @@ st_status mat_trsm_lower(const double *l, size_t n, size_t ldl, double *b, size_
     MAT_INT(ildb, ldb);
     if (n == 0 || nrhs == 0)
         return ST_OK;
+    if (nrhs == 1) {
+        /* One right-hand side (the per-step prediction variance): dtrsm would pack the whole
+         * factor first, which costs more than the solve. */
+        cblas_dtrsv(CblasColMajor, CblasLower, CblasNoTrans, CblasNonUnit, in, l, ildl, b, 1);
+        return ST_OK;
+    }
     cblas_dtrsm(CblasColMajor, CblasLeft, CblasLower, CblasNoTrans, CblasNonUnit, in, inrhs, 1.0, l,
                 ildl, b, ildb);
     return ST_OK;

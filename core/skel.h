@@ -88,6 +88,10 @@ int skel_dof_index(const char *name);     /* DOF name -> index, or -1 */
 /* Forward kinematics of one frame. */
 void skel_fk(const double dof[SKEL_NDOF], skel_pose *out);
 
+/* Forward kinematics of joint j and its ancestors only (the other entries of out are left as
+ * they are): a leg is 5 of the 19 joints, for IK loops. */
+void skel_fk_chain(const double dof[SKEL_NDOF], int j, skel_pose *out);
+
 /* Local rotation of joint j (0 <= j < SKEL_NJOINTS) in a frame: the elementary rotations of
  * the joint's order, with its DOFs where it has them and its fixed values elsewhere. */
 void skel_local_rotation(int j, const double dof[SKEL_NDOF], double R[9]);
