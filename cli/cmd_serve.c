@@ -7,9 +7,8 @@
 #include <string.h>
 
 #include "commands.h"
-#include "fileio.h"
 #include "gpdm.h"
-#include "gpdm_io.h"
+#include "modelio.h"
 #include "srv.h"
 
 static void usage(FILE *out, const srv_config *d)
@@ -238,17 +237,8 @@ int cmd_serve(int argc, char **argv)
     gpdm_model *model = NULL;
     if (model_path) {
         char why[512];
-        size_t len = 0;
-        char *bytes = fileio_read_all(model_path, &len, why, sizeof why);
-        if (!bytes) {
+        if (modelio_load(model_path, &model, why, sizeof why) != 0) {
             fprintf(stderr, "stride serve: --model %s\n", why);
-            return 1;
-        }
-        st_error merr = {0, ""};
-        st_status st = gpdm_io_load((const unsigned char *)bytes, len, &model, &merr);
-        free(bytes);
-        if (st != ST_OK) {
-            fprintf(stderr, "stride serve: --model %s: %s\n", model_path, merr.msg);
             return 1;
         }
     }

@@ -1,21 +1,22 @@
 /* cmd_train.c - `stride train`: learn the GPDM walking model from BVH clips and write the
  * model file. */
-#define _POSIX_C_SOURCE 200809L /* isatty, fileno, clock_gettime */
-#include <errno.h>
+#define _POSIX_C_SOURCE 200809L /* isatty, fileno */
+#include <stdint.h>
 #include <stdio.h>
 #include <stdlib.h>
 #include <string.h>
-#include <time.h>
 #include <unistd.h>
 
 #include <jansson.h>
 
+#include "args.h"
 #include "commands.h"
 #include "fileio.h"
 #include "gpdm_io.h"
 #include "gpdm_train.h"
 #include "mat.h"
 #include "pair_exec.h"
+#include "stopwatch.h"
 #include "train_data.h"
 
 static const char *const train_default_out = "data/models/default.gpdm";
@@ -39,14 +40,6 @@ static void train_usage(FILE *out)
             train_default_dir, train_default_out);
 }
 
-static double train_now(void *ctx)
-{
-    (void)ctx;
-    struct timespec t;
-    clock_gettime(CLOCK_MONOTONIC, &t);
-    return (double)t.tv_sec + 1e-9 * (double)t.tv_nsec;
-}
-
 typedef struct train_progress {
     double t0, last;
     int tty, quiet;
@@ -58,7 +51,7 @@ static int train_on_event(void *ctx, const gpdm_event *ev)
     train_progress *p = ctx;
     if (p->quiet)
         return 0;
-    double now = train_now(NULL), el = now - p->t0;
+    double now = stopwatch_now(), el = now - p->t0;
     if (ev->kind == GPDM_EV_START) {
         fprintf(stderr, "train: objective at the PCA initialisation %.4f\n", ev->f);
         return 0;
@@ -86,21 +79,10 @@ static int train_on_event(void *ctx, const gpdm_event *ev)
     return 0;
 }
 
-static int train_parse_int(const char *s, long lo, long hi, long *out)
-{
-    char *end;
-    errno = 0;
-    long v = strtol(s, &end, 10);
-    if (errno || end == s || *end || v < lo || v > hi)
-        return -1;
-    *out = v;
-    return 0;
-}
-
 int cmd_train(int argc, char **argv)
 {
     long iters = 2000, threads = 2;
-    unsigned long long seed = 0;
+    uint64_t seed = 0;
     const char *out = train_default_out;
     int json = 0, quiet = 0;
     const char **files = calloc((size_t)argc + 1, sizeof *files);
@@ -131,16 +113,13 @@ int cmd_train(int argc, char **argv)
             if (strcmp(a, "--out") == 0) {
                 out = val;
             } else if (strcmp(a, "--iters") == 0) {
-                bad = train_parse_int(val, 0, 10000000, &v);
+                bad = args_long(val, 0, 10000000, &v);
                 iters = v;
             } else if (strcmp(a, "--threads") == 0) {
-                bad = train_parse_int(val, 1, 2, &v);
+                bad = args_long(val, 1, 2, &v);
                 threads = v;
             } else {
-                char *end;
-                errno = 0;
-                seed = strtoull(val, &end, 10);
-                bad = errno || end == val || *end || val[0] == '-';
+                bad = args_u64(val, &seed);
             }
             if (bad) {
                 fprintf(stderr, "stride train: bad value '%s' for %s\n", val, a);
@@ -178,14 +157,14 @@ int cmd_train(int argc, char **argv)
     pair_exec *pe = NULL;
     unsigned char *buf = NULL;
     size_t len = 0;
-    double t0 = train_now(NULL);
+    double t0 = stopwatch_now();
     if (train_data_load(files, nfiles, &ts, why, sizeof why) != 0) {
         fprintf(stderr, "stride train: %s\n", why);
         goto done;
     }
     if (!quiet)
         fprintf(stderr, "train: %zu clips, %zu frames, %zu features per frame (%.2f s to load)\n",
-                ts.nclips, ts.n, ts.d, train_now(NULL) - t0);
+                ts.nclips, ts.n, ts.d, stopwatch_now() - t0);
 
     /* One BLAS thread per call: the two kernels run on two threads of our own, and the
      * result no longer depends on OPENBLAS_NUM_THREADS. */
@@ -199,15 +178,15 @@ int cmd_train(int argc, char **argv)
         pair_exec_bind(pe, &ex);
         o.exec = &ex;
     }
-    train_progress pr = {train_now(NULL), 0.0, isatty(fileno(stderr)), quiet, (int)iters};
+    train_progress pr = {stopwatch_now(), 0.0, isatty(fileno(stderr)), quiet, (int)iters};
     o.progress = train_on_event;
     o.progress_ctx = &pr;
     gpdm_data data = {ts.y, ts.n, ts.d, ts.n, ts.starts, ts.nclips};
     gpdm_train_report rep;
     st_error err = {0};
-    double t_train = train_now(NULL);
+    double t_train = stopwatch_now();
     st_status st = gpdm_train(&data, &o, &model, &rep, &err);
-    double seconds = train_now(NULL) - t_train;
+    double seconds = stopwatch_now() - t_train;
     if (st != ST_OK) {
         fprintf(stderr, "stride train: %s\n", err.msg);
         goto done;

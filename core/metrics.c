@@ -77,7 +77,10 @@ static st_status fill_positions(work *w, const double *frames, const metrics_opt
         }
         for (int k = 0; k < NSOLE; k++) {
             const double *p = w->sole[t][k];
-            double g = o && o->ground ? o->ground(o->ground_ud, p[0], p[2]) : 0.0;
+            double g = !o             ? 0.0
+                       : o->ground_at ? o->ground_at(o->ground_ud, t, p[0], p[2])
+                       : o->ground    ? o->ground(o->ground_ud, p[0], p[2])
+                                      : 0.0;
             if (!isfinite(g))
                 return st_fail(err, ST_ENUMERIC, 0, "ground height at frame %d not finite", t);
             w->h[t][k] = p[1] - g;

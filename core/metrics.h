@@ -20,13 +20,16 @@
 
 /* Ground height under (x, z). NULL in metrics_opts means the flat floor y = 0. */
 typedef double (*metrics_ground_fn)(void *ud, double x, double z);
+/* The same at frame t, for ground that changes during the motion (terrain messages). */
+typedef double (*metrics_ground_at_fn)(void *ud, int t, double x, double z);
 
 typedef struct metrics_opts {
     metrics_ground_fn ground; /* may be NULL */
-    void *ground_ud;
+    void *ground_ud;          /* passed to ground or ground_at */
     /* Optional stance flags, n x 2 frame-major: stance[2 t + SKEL_LEFT / SKEL_RIGHT] is
      * nonzero when that foot is the (or a) stance foot at frame t. NULL: estimated. */
     const unsigned char *stance;
+    metrics_ground_at_fn ground_at; /* may be NULL; when set, used instead of ground */
 } metrics_opts;
 
 typedef struct metrics_result {

@@ -9,6 +9,7 @@
 #include <sys/socket.h>
 #include <time.h>
 
+#include "proto_terrain.h"
 #include "proto_version.h"
 #include "srv_clock.h"
 #include "srv_server.h"
@@ -281,28 +282,13 @@ static void on_ack(srv_server *srv, srv_session *s, uint32_t frame, const proto_
 
 static void apply_terrain(srv_server *srv, srv_session *s, const proto_client_msg *m)
 {
-    const proto_terrain_msg *t = &m->u.terrain;
     terrain next;
-    if (t->op == PROTO_TERRAIN_ADD)
-        next = s->terr;
-    else
-        terrain_init_flat(&next);
-    for (int i = 0; i < t->count; i++) {
-        st_error err = {0, ""};
-        st_status st = terrain_add(&next, &t->features[i], &err);
-        if (st != ST_OK) {
-            proto_error e;
-            char field[32];
-            snprintf(field, sizeof field, "features/%d", i);
-            proto_fail(&e,
-                       st == ST_ERANGE && next.count < TERRAIN_MAX_FEATURES ? PROTO_E_OUT_OF_RANGE
-                                                                            : PROTO_E_BAD_VALUE,
-                       field, "%s", err.msg);
-            e.has_seq = m->has_seq;
-            e.seq = m->seq;
-            send_error(srv, s, &e);
-            return;
-        }
+    proto_error e;
+    if (proto_terrain_apply(&s->terr, &m->u.terrain, &next, &e) != PROTO_OK) {
+        e.has_seq = m->has_seq;
+        e.seq = m->seq;
+        send_error(srv, s, &e);
+        return;
     }
     s->terr = next;
     pthread_mutex_lock(&s->m);
@@ -380,16 +366,6 @@ static void handle_message(srv_server *srv, srv_session *s, struct lws *wsi)
         pthread_mutex_unlock(&s->m);
         break;
     case PROTO_MSG_TERRAIN:
-        if (m.u.terrain.op == PROTO_TERRAIN_ADD &&
-            s->terr.count + m.u.terrain.count > TERRAIN_MAX_FEATURES) {
-            proto_fail(&e, PROTO_E_BAD_VALUE, "features",
-                       "terrain would hold %d features, at most %d",
-                       s->terr.count + m.u.terrain.count, TERRAIN_MAX_FEATURES);
-            e.has_seq = m.has_seq;
-            e.seq = m.seq;
-            send_error(srv, s, &e);
-            break;
-        }
         apply_terrain(srv, s, &m);
         break;
     case PROTO_MSG_RESET:

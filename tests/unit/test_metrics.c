@@ -94,12 +94,17 @@ static double bad_ground(void *ud, double x, double z)
     return NAN;
 }
 
+static double raised_late(void *ud, int t, double x, double z)
+{
+    return t >= 30 ? raised(ud, x, z) : 0.0;
+}
+
 static void test_ground_callback(void)
 {
     double *fr = make_motion(0.002, 0.0), h[4], x[4], step = 0.05;
     sole_heights(fr, h, x);
     CHECK(x[0] > 0 && x[1] > 0 && x[2] < 0 && x[3] < 0);
-    metrics_opts o = {raised, &step, NULL};
+    metrics_opts o = {raised, &step, NULL, NULL};
     metrics_result r;
     st_error err = {0};
     CHECK_EQ_INT(metrics_compute(fr, N, F, &o, &r, &err), ST_OK);
@@ -108,6 +113,12 @@ static void test_ground_callback(void)
     CHECK_NEAR(r.pen_max_mm, -1000.0 * low_left, 1e-9);
     o.ground = bad_ground;
     CHECK_EQ_INT(metrics_compute(fr, N, F, &o, &r, &err), ST_ENUMERIC);
+    /* A ground that changes in time (ground_at wins over ground): raised from frame 30 on,
+     * so the penetration is the same but only half the frames have it. */
+    o.ground_at = raised_late;
+    CHECK_EQ_INT(metrics_compute(fr, N, F, &o, &r, &err), ST_OK);
+    CHECK_NEAR(r.pen_max_mm, -1000.0 * low_left, 1e-9);
+    CHECK_NEAR(r.pen_mean_mm, -1000.0 * low_left * (N - 30) / N, 1e-9);
     free(fr);
 }
 
@@ -172,7 +183,7 @@ static void test_stance_flags_lock_and_steps(void)
     unsigned char st[2 * N] = {0};
     for (int t = 5; t < 45; t++)
         st[2 * t + (((t - 5) / 10) % 2 ? SKEL_RIGHT : SKEL_LEFT)] = 1;
-    metrics_opts o = {NULL, NULL, st};
+    metrics_opts o = {NULL, NULL, st, NULL};
     metrics_result r;
     CHECK_EQ_INT(metrics_compute(fr, N, F, &o, &r, NULL), ST_OK);
     CHECK_EQ_INT(r.stance_from_flags, 1);
