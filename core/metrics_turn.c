@@ -1,4 +1,4 @@
-/* metrics_turn.c - M5 reaction latency and settle time (definitions in metrics_turn.h). */
+/* metrics_turn.c - M5 reaction latency and settling (definitions in metrics_turn.h). */
 #include "metrics_turn.h"
 
 #include <math.h>
