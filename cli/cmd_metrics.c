@@ -16,6 +16,7 @@
 #include "clipio.h"
 #include "commands.h"
 #include "metrics.h"
+#include "metrics_json.h"
 
 static void usage(FILE *out)
 {
@@ -59,41 +60,8 @@ static json_t *reduction_json(const retarget_stats *st)
 static json_t *result_json(const char *path, const metrics_result *r, const char *resampled,
                            const retarget_stats *st)
 {
-    json_t *o = json_pack("{s:s, s:i, s:o, s:o, s:s, s:s}", "file", path, "frames", r->frames,
-                          "fps", jreal(r->fps), "duration_s", jreal(r->duration), "resampled",
-                          resampled, "stance", r->stance_from_flags ? "flags" : "estimated");
-    json_object_set_new(o, "skating",
-                        json_pack("{s:o, s:o, s:i}", "ratio", jreal(r->skating_ratio),
-                                  "slide_mm_per_contact_frame", jreal(r->slide_mm_per_contact),
-                                  "contact_transitions", r->contact_transitions));
-    json_object_set_new(o, "penetration",
-                        json_pack("{s:o, s:o, s:o}", "mean_mm", jreal(r->pen_mean_mm), "max_mm",
-                                  jreal(r->pen_max_mm), "share_over_1cm",
-                                  jreal(r->pen_share_over_1cm)));
-    json_object_set_new(o, "floating",
-                        json_pack("{s:o, s:o, s:i}", "mean_mm", jreal(r->float_mean_mm), "max_mm",
-                                  jreal(r->float_max_mm), "stance_frames", r->float_frames));
-    json_object_set_new(
-        o, "jitter",
-        json_pack("{s:o, s:o, s:o, s:o, s:o, s:o, s:o, s:o}", "accel_mean_m_s2",
-                  jreal(r->accel_mean), "accel_p99_m_s2", jreal(r->accel_p99), "accel_max_m_s2",
-                  jreal(r->accel_max), "jerk_mean_m_s3", jreal(r->jerk_mean), "jerk_p99_m_s3",
-                  jreal(r->jerk_p99), "jerk_max_m_s3", jreal(r->jerk_max), "local_accel_mean_m_s2",
-                  jreal(r->local_accel_mean), "local_accel_p99_m_s2", jreal(r->local_accel_p99)));
-    json_object_set_new(
-        o, "gait",
-        json_pack("{s:i, s:o, s:o, s:o, s:o, s:o}", "steps", r->steps, "step_time_s",
-                  jreal(r->step_time_mean), "step_time_sd_s", jreal(r->step_time_sd),
-                  "step_length_m", jreal(r->step_length_mean), "step_width_m",
-                  jreal(r->step_width_mean), "cadence_steps_per_min", jreal(r->cadence)));
-    json_object_set_new(o, "speed_mean_m_s", jreal(r->speed_mean));
-    if (r->stance_from_flags)
-        json_object_set_new(o, "lock",
-                            json_pack("{s:i, s:o, s:o, s:o, s:o}", "intervals", r->lock_intervals,
-                                      "drift_mean_mm", jreal(r->lock_drift_mean_mm), "drift_max_mm",
-                                      jreal(r->lock_drift_max_mm), "vert_mean_mm",
-                                      jreal(r->lock_vert_mean_mm), "vert_max_mm",
-                                      jreal(r->lock_vert_max_mm)));
+    json_t *o = json_pack("{s:s, s:s}", "file", path, "resampled", resampled);
+    metrics_json_add(o, r);
     json_object_set_new(o, "reduction", reduction_json(st));
     return o;
 }
