@@ -3,45 +3,31 @@
  *   train   the real four-clip GPDM: full objective+gradient evaluations (1 and 2 threads),
  *           training for --iters iterations with the time split, and the numpy reference of
  *           research/gpdm.md Appendix A on the same data and point, for the ratio.
+ *   synth   the controller: microseconds per output frame of one session on one core
+ *           (cli/bench_synth.c).
  */
-#define _POSIX_C_SOURCE 200809L /* clock_gettime, popen, mkstemp, fdopen */
-#include <errno.h>
+#define _POSIX_C_SOURCE 200809L /* popen, mkstemp */
 #include <math.h>
 #include <stdio.h>
 #include <stdlib.h>
 #include <string.h>
-#include <time.h>
 #include <unistd.h>
 
+#include "args.h"
+#include "bench_synth.h"
 #include "commands.h"
 #include "gpdm_train.h"
 #include "mat.h"
 #include "pair_exec.h"
+#include "stopwatch.h"
 #include "train_data.h"
-
-static double bench_now(void *ctx)
-{
-    (void)ctx;
-    struct timespec t;
-    clock_gettime(CLOCK_MONOTONIC, &t);
-    return (double)t.tv_sec + 1e-9 * (double)t.tv_nsec;
-}
 
 /* CPU time of the calling thread: the time split of a training run is measured with it, so
  * that it counts work done, not time spent waiting for a core on a shared machine. */
 static double bench_thread_cpu(void *ctx)
 {
     (void)ctx;
-    struct timespec t;
-    clock_gettime(CLOCK_THREAD_CPUTIME_ID, &t);
-    return (double)t.tv_sec + 1e-9 * (double)t.tv_nsec;
-}
-
-static double bench_process_cpu(void)
-{
-    struct timespec t;
-    clock_gettime(CLOCK_PROCESS_CPUTIME_ID, &t);
-    return (double)t.tv_sec + 1e-9 * (double)t.tv_nsec;
+    return stopwatch_thread_cpu();
 }
 
 /* "1.23 4.56 7.89" from /proc/loadavg, or "unknown". */
@@ -61,7 +47,8 @@ static const char *bench_loadavg(char *buf, size_t size)
 static void bench_usage(FILE *out)
 {
     fprintf(out,
-            "usage: stride bench train [options] [file.bvh ...]\n\n"
+            "usage: stride bench train [options] [file.bvh ...]\n"
+            "       stride bench synth [options]   (see stride bench synth --help)\n\n"
             "Benchmarks GPDM training on data/mocap/*.bvh (or the given files): seconds per\n"
             "full objective+gradient evaluation with 1 and 2 threads, a training run with the\n"
             "share of time in Cholesky / inverse / other BLAS versus the rest, and the numpy\n"
@@ -76,17 +63,6 @@ static void bench_usage(FILE *out)
             "  --python PATH     interpreter (default /usr/bin/python3)\n"
             "  --script PATH     reference script (default bench/gpdm_numpy_ref.py)\n"
             "  -h, --help        this help\n");
-}
-
-static int bench_int(const char *s, long lo, long hi, long *out)
-{
-    char *end;
-    errno = 0;
-    long v = strtol(s, &end, 10);
-    if (errno || end == s || *end || v < lo || v > hi)
-        return -1;
-    *out = v;
-    return 0;
 }
 
 /* Writes the reference's input file: data, the PCA latents, w and theta. */
@@ -122,8 +98,13 @@ static int bench_run_numpy(const char *python, const char *script, const char *d
                  script);
         return -1;
     }
-    char cmd[4096];
-    snprintf(cmd, sizeof cmd, "'%s' '%s' '%s' %ld 2>&1", python, script, data, evals);
+    char cmd[8192];
+    if (strchr(python, '\'') || strchr(script, '\'') || strchr(data, '\'') ||
+        snprintf(cmd, sizeof cmd, "'%s' '%s' '%s' %ld 2>&1", python, script, data, evals) >=
+            (int)sizeof cmd) {
+        snprintf(why, why_size, "paths with quotes or too long for a command line");
+        return -1;
+    }
     FILE *p = popen(cmd, "r");
     if (!p) {
         snprintf(why, why_size, "cannot run %s", python);
@@ -153,13 +134,13 @@ static int bench_run_numpy(const char *python, const char *script, const char *d
 /* Seconds per full evaluation (value and gradient, nothing cached). */
 static double bench_evals(gpdm_obj *obj, const double *p, double *g, long evals, double *f)
 {
-    double t0 = bench_now(NULL);
+    double t0 = stopwatch_now();
     for (long i = 0; i < evals; i++) {
         gpdm_obj_invalidate(obj);
         if (gpdm_obj_eval(obj, p, f, g, NULL) != ST_OK)
             return -1.0;
     }
-    return (bench_now(NULL) - t0) / (double)evals;
+    return (stopwatch_now() - t0) / (double)evals;
 }
 
 static int bench_train(int argc, char **argv)
@@ -206,7 +187,7 @@ static int bench_train(int argc, char **argv)
             files[nfiles++] = a;
             continue;
         }
-        if (!val || bench_int(val, lo, hi, target) != 0) {
+        if (!val || args_long(val, lo, hi, target) != 0) {
             fprintf(stderr, "stride bench train: bad value for %s\n", a);
             free(files);
             return 2;
@@ -233,9 +214,14 @@ static int bench_train(int argc, char **argv)
     pair_exec *pe = NULL;
     gpdm_model *model = NULL;
     double *yc = NULL, *x = NULL, *p = NULL, *g = NULL;
-    char refpath[] = "/tmp/stride-bench-gpdm-XXXXXX";
+    /* The reference's input goes where the user keeps temporary files. */
+    const char *tmpdir = getenv("TMPDIR");
+    char refpath[1024];
+    if (snprintf(refpath, sizeof refpath, "%s/stride-bench-gpdm-XXXXXX",
+                 tmpdir && tmpdir[0] ? tmpdir : "/tmp") >= (int)sizeof refpath)
+        snprintf(refpath, sizeof refpath, "/tmp/stride-bench-gpdm-XXXXXX");
     int reffd = -1;
-    double t0 = bench_now(NULL);
+    double t0 = stopwatch_now();
     if (train_data_load(files, nfiles, &ts, why, sizeof why) != 0) {
         fprintf(stderr, "stride bench train: %s\n", why);
         goto done;
@@ -243,7 +229,7 @@ static int bench_train(int argc, char **argv)
     size_t n = ts.n, d = ts.d, q = 4;
     printf("bench train: %zu clips, %zu frames, d = %zu, q = %zu (data loaded in %.2f s); load "
            "average %s\n",
-           ts.nclips, n, d, q, bench_now(NULL) - t0, bench_loadavg(lbuf, sizeof lbuf));
+           ts.nclips, n, d, q, stopwatch_now() - t0, bench_loadavg(lbuf, sizeof lbuf));
     mat_blas_set_threads(1);
     gpdm_exec ex;
     pe = pair_exec_create();
@@ -319,12 +305,12 @@ static int bench_train(int argc, char **argv)
         o.now_fn = bench_thread_cpu;
         gpdm_train_report rep;
         gpdm_data raw = {ts.y, n, d, n, ts.starts, ts.nclips};
-        double tt = bench_now(NULL), ct = bench_process_cpu();
+        double tt = stopwatch_now(), ct = stopwatch_process_cpu();
         if (gpdm_train(&raw, &o, &model, &rep, &err) != ST_OK) {
             fprintf(stderr, "stride bench train: %s\n", err.msg);
             goto done;
         }
-        double wall = bench_now(NULL) - tt, cpu = bench_process_cpu() - ct;
+        double wall = stopwatch_now() - tt, cpu = stopwatch_process_cpu() - ct;
         const gpdm_time_stats *s = &rep.ts;
         double lin = s->chol + s->inverse + s->blas;
         double work = lin + s->kernel + s->other;
@@ -390,6 +376,8 @@ int cmd_bench(int argc, char **argv)
     }
     if (strcmp(argv[1], "train") == 0)
         return bench_train(argc - 1, argv + 1);
-    fprintf(stderr, "stride bench: unknown benchmark '%s' (available: train)\n", argv[1]);
+    if (strcmp(argv[1], "synth") == 0)
+        return bench_synth(argc - 1, argv + 1);
+    fprintf(stderr, "stride bench: unknown benchmark '%s' (available: train, synth)\n", argv[1]);
     return 2;
 }
