@@ -41,7 +41,8 @@ test:
 # sanitized build, so a leak or an error in it fails the test that ran it. The sanitized
 # daemon runs several times slower, so tests that assert frame rates and gaps (many sessions,
 # storms, the browser, scale-out) run in `make test` only; the fuzz test carries its own.
-ASAN_TESTS ?= ^(unit\..*|lint\..*|sh\.(cli|metrics|train|client)|node\.(server|server_http|server_limits|faults_wire|bvh_three))$$
+# sh.walk_long is the controller's 10-minute walk: LeakSanitizer checks it leaks nothing.
+ASAN_TESTS ?= ^(unit\..*|lint\..*|sh\.(cli|metrics|train|client|walk_long)|node\.(server|server_http|server_limits|faults_wire|bvh_three))$$
 asan:
 	@tools/setup.sh --test
 	@cmake -S . -B $(ABUILD) -DCMAKE_BUILD_TYPE=Debug -DSTRIDE_SANITIZE=address,undefined >/dev/null

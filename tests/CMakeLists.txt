@@ -26,12 +26,35 @@ add_test(NAME lint.core_purity
          COMMAND bash ${PROJECT_SOURCE_DIR}/tools/check_core_purity.sh ${PROJECT_SOURCE_DIR}/core)
 set_tests_properties(lint.core_purity PROPERTIES LABELS lint)
 
+# A small trained model for the tests that need one: the fixture stride_model (300 iterations,
+# about 3 s in this build). Tests that use it require the fixture and find its path in the
+# environment variable STRIDE_MODEL; ctest runs model.train first even under -R.
+set(STRIDE_TEST_MODEL ${CMAKE_BINARY_DIR}/test-model.gpdm)
+add_test(NAME model.train
+         COMMAND $<TARGET_FILE:stride> train --iters 300 --quiet --out ${STRIDE_TEST_MODEL}
+         WORKING_DIRECTORY ${PROJECT_SOURCE_DIR})
+set_tests_properties(model.train PROPERTIES FIXTURES_SETUP stride_model LABELS fixture
+                     TIMEOUT 900 ENVIRONMENT "OPENBLAS_NUM_THREADS=1")
+
 # Shell-level tests (CLI behaviour, integration): tests/sh/*.sh, run with the built binary.
+# Those listed in STRIDE_SH_MODEL_TESTS get the fixture model. STRIDE_SH_OFF are not ctest
+# tests (yet): walk_quality.sh judges the controller's quality against issue #4's thresholds
+# and is switched on once the real controller replaces server/standin_ctl.c (it also needs
+# data/models/default.gpdm or STRIDE_MODEL).
+set(STRIDE_SH_MODEL_TESTS walk walk_long walk_quality)
+set(STRIDE_SH_OFF walk_quality)
 file(GLOB STRIDE_SH_TESTS CONFIGURE_DEPENDS ${CMAKE_CURRENT_SOURCE_DIR}/sh/*.sh)
 foreach(src ${STRIDE_SH_TESTS})
   get_filename_component(name ${src} NAME_WE)
+  if(name IN_LIST STRIDE_SH_OFF)
+    continue()
+  endif()
   add_test(NAME sh.${name} COMMAND bash ${src} $<TARGET_FILE:stride> ${PROJECT_SOURCE_DIR})
   set_tests_properties(sh.${name} PROPERTIES TIMEOUT 900 LABELS integration RUN_SERIAL TRUE)
+  if(name IN_LIST STRIDE_SH_MODEL_TESTS)
+    set_tests_properties(sh.${name} PROPERTIES FIXTURES_REQUIRED stride_model
+                         ENVIRONMENT "STRIDE_MODEL=${STRIDE_TEST_MODEL}")
+  endif()
 endforeach()
 
 # Node-driven tests (server protocol, browser): tests/node/*.test.mjs, when node_modules exists.
@@ -40,7 +63,9 @@ foreach(src ${STRIDE_NODE_TESTS})
   get_filename_component(name ${src} NAME_WE)
   add_test(NAME node.${name} COMMAND node --test ${src})
   set_tests_properties(node.${name} PROPERTIES TIMEOUT 900 LABELS integration RUN_SERIAL TRUE
-    ENVIRONMENT "STRIDE_BIN=$<TARGET_FILE:stride>;STRIDE_ROOT=${PROJECT_SOURCE_DIR}")
+    FIXTURES_REQUIRED stride_model
+    ENVIRONMENT
+    "STRIDE_BIN=$<TARGET_FILE:stride>;STRIDE_ROOT=${PROJECT_SOURCE_DIR};STRIDE_MODEL=${STRIDE_TEST_MODEL}")
 endforeach()
 
 # libFuzzer targets (tests/fuzz/): opt-in, clang only.

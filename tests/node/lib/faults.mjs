@@ -2,7 +2,8 @@
 // 127.0.0.1 (free port), read its memory and descriptors from /proc, scrape /metrics, a light
 // pose.v1 client that records frame arrival times, and a raw WebSocket client on node:net that
 // writes hand-built frames (masked or not, any opcode, RSV bits) and parses what comes back.
-// Environment: STRIDE_BIN (the stride binary), STRIDE_ROOT (the project root).
+// Environment: STRIDE_BIN (the stride binary), STRIDE_ROOT (the project root), STRIDE_MODEL
+// (optional model for the servers, see stride.mjs withModel).
 import { spawn } from 'node:child_process';
 import { readFileSync, readdirSync } from 'node:fs';
 import http from 'node:http';
@@ -12,6 +13,7 @@ import crypto from 'node:crypto';
 import assert from 'node:assert/strict';
 import { Worker } from 'node:worker_threads';
 import WebSocket from 'ws';
+import { withModel } from './stride.mjs';
 
 export const ROOT = process.env.STRIDE_ROOT || path.resolve(new URL('../../..', import.meta.url).pathname);
 export const BIN = process.env.STRIDE_BIN || path.join(ROOT, 'build/dev/stride');
@@ -33,7 +35,7 @@ export const nowMs = () => performance.timeOrigin + performance.now();
 // Starts `stride serve` with extra args; resolves once it prints its port.
 export function startServer(args = [], { timeoutMs = 10000, env = {} } = {}) {
   return new Promise((resolve, reject) => {
-    const proc = spawn(BIN, ['serve', '--host', '127.0.0.1', '--port', '0', ...args], {
+    const proc = spawn(BIN, ['serve', '--host', '127.0.0.1', '--port', '0', ...withModel(args)], {
       stdio: ['ignore', 'pipe', 'pipe'],
       env: { ...process.env, OPENBLAS_NUM_THREADS: '1', ...env },
     });

@@ -1,6 +1,7 @@
 // stride.mjs - helpers for the server tests: start `stride serve` on 127.0.0.1 and a free port,
 // a scripted pose.v1 client (decodes frames, acks, records everything), and small utilities.
-// Environment: STRIDE_BIN (the stride binary), STRIDE_ROOT (the project root).
+// Environment: STRIDE_BIN (the stride binary), STRIDE_ROOT (the project root), STRIDE_MODEL
+// (optional: a trained model, ctest's fixture; servers then run the full controller).
 import { spawn } from 'node:child_process';
 import { readFileSync, readdirSync, existsSync } from 'node:fs';
 import path from 'node:path';
@@ -10,10 +11,19 @@ export const ROOT = process.env.STRIDE_ROOT || path.resolve(new URL('../../..', 
 export const BIN = process.env.STRIDE_BIN || path.join(ROOT, 'build/dev/stride');
 export const sleep = (ms) => new Promise((r) => setTimeout(r, ms));
 
-// Starts the server with extra args; resolves once it prints its port.
+// The server arguments with --model $STRIDE_MODEL added, unless none is set or the test chose
+// its own --model or --mode.
+export function withModel(args = []) {
+  const model = process.env.STRIDE_MODEL;
+  if (!model || args.includes('--model') || args.includes('--mode')) return args;
+  return [...args, '--model', model];
+}
+
+// Starts the server with extra args (and the test model: withModel); resolves once it prints
+// its port.
 export function startServer(args = [], { timeoutMs = 10000 } = {}) {
   return new Promise((resolve, reject) => {
-    const proc = spawn(BIN, ['serve', '--host', '127.0.0.1', '--port', '0', ...args], {
+    const proc = spawn(BIN, ['serve', '--host', '127.0.0.1', '--port', '0', ...withModel(args)], {
       stdio: ['ignore', 'pipe', 'pipe'],
       env: { ...process.env, OPENBLAS_NUM_THREADS: '1' },
     });
