@@ -64,8 +64,11 @@ static int frame_finite(const ctl_frame *f)
            all_finite(f->latent, 4) && all_finite(scalars, 4);
 }
 
-static int alloc_record(walk_record *r, int n, int nev, double fps)
+static int alloc_record(walk_record *r, int n, const walk_script *s, double fps)
 {
+    int nev = s->n, nterr = 0;
+    for (int i = 0; i < s->n; i++)
+        nterr += s->ev[i].msg.type == PROTO_MSG_TERRAIN;
     size_t un = (size_t)n;
     r->n = n;
     r->fps = fps;
@@ -77,7 +80,7 @@ static int alloc_record(walk_record *r, int n, int nev, double fps)
     r->step_index = malloc(un * sizeof *r->step_index);
     r->bad = malloc(un);
     r->terrain_at = malloc(un * sizeof *r->terrain_at);
-    r->terrains = malloc((size_t)(nev + 1) * sizeof *r->terrains);
+    r->terrains = malloc((size_t)(nterr + 1) * sizeof *r->terrains);
     r->changes = malloc((size_t)(nev + 1) * sizeof *r->changes);
     r->resets = malloc((size_t)(nev + 1) * sizeof *r->resets);
     return r->dof && r->flags && r->stance && r->com && r->latent_var && r->step_index && r->bad &&
@@ -96,7 +99,7 @@ int walk_run(const walk_script *s, const char *script_name, const walk_opts *o, 
         snprintf(why, why_size, "%s: the walk has no frames at %g fps", script_name, fps);
         return -1;
     }
-    if (alloc_record(out, n, s->n, fps) != 0) {
+    if (alloc_record(out, n, s, fps) != 0) {
         walk_record_free(out);
         snprintf(why, why_size, "out of memory for %d frames", n);
         return -1;

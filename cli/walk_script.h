@@ -18,7 +18,9 @@
 #include "proto_msg.h"
 
 #define WALK_SCRIPT_MAX_SECONDS 3600.0
-enum { WALK_SCRIPT_MAX_ENTRIES = 100000 };
+/* An entry holds a whole decoded message (a terrain is 32 features): 20000 entries are about
+ * 50 MB, one control every 0.2 s for an hour. */
+enum { WALK_SCRIPT_MAX_ENTRIES = 20000 };
 
 typedef struct walk_event {
     double t;
