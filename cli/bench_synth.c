@@ -198,6 +198,13 @@ int bench_synth(int argc, char **argv)
         }
     }
     double wall = stopwatch_now() - wall0, cpu_s = stopwatch_thread_cpu() - cpu_warm;
+    /* What the two clock reads around each step cost by themselves (median of 1001). */
+    double clk[1001];
+    for (int i = 0; i < 1001; i++) {
+        double a = stopwatch_now();
+        clk[i] = 1e6 * (stopwatch_now() - a);
+    }
+    qsort(clk, 1001, sizeof *clk, cmp_double);
     int m = n - warm;
     double *v = us + warm, sum = 0.0;
     for (int i = 0; i < m; i++)
@@ -211,7 +218,8 @@ int bench_synth(int argc, char **argv)
            script_path ? script_path : "random steering", m, m / cfg.fps, cfg.fps, warm);
     printf("  one session on CPU %d (%s), BLAS single-threaded\n", cpu,
            pinned ? "pinned" : "not pinned");
-    printf("  us per frame: mean %.2f  p50 %.2f  p99 %.2f  max %.2f\n", mean, p50, p99, max);
+    printf("  us per frame: mean %.2f  p50 %.2f  p99 %.2f  max %.2f  (clock reads alone: %.3f)\n",
+           mean, p50, p99, max, clk[500]);
     printf("  frames per second per core: %.0f (1 / mean); thread CPU %.3f s for %.3f s of "
            "stepping: %.0f frames per CPU second\n",
            1e6 / mean, cpu_s, wall, m / cpu_s);
