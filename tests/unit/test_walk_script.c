@@ -8,20 +8,21 @@
 #include "walk_run.h"
 #include "walk_script.h"
 
-static const char *const good = "[\n"
-                                "  {\"t\": 0, \"note\": \"x\", \"msg\": {\"type\": \"control\", "
-                                "\"dir\": [0, 1]}},\n"
-                                "  {\"t\": 1.0, \"msg\": {\"type\": \"control\", \"heading\": "
-                                "1.5}},\n"
-                                "\n"
-                                "  {\"t\": 1.01,\n"
-                                "   \"msg\": {\"type\": \"terrain\", \"op\": \"set\", "
-                                "\"features\": [{\"kind\": \"box\", \"x\": 0, \"z\": 3, "
-                                "\"heading\": 0, \"sx\": 1, \"sz\": 1, \"height\": 0.1}]}},\n"
-                                "  {\"t\": 2, \"msg\": {\"type\": \"reset\", \"seq\": 4}},\n"
-                                "  {\"t\": 2, \"msg\": {\"type\": \"terrain\", \"op\": \"clear\"}},\n"
-                                "  {\"t\": 3, \"msg\": {\"type\": \"end\"}}\n"
-                                "]\n";
+static const char *const good =
+    "[\n"
+    "  {\"t\": 0, \"note\": \"x\", \"msg\": {\"type\": \"control\", "
+    "\"dir\": [0, 1]}},\n"
+    "  {\"t\": 1.0, \"msg\": {\"type\": \"control\", \"heading\": "
+    "1.5}},\n"
+    "\n"
+    "  {\"t\": 1.01,\n"
+    "   \"msg\": {\"type\": \"terrain\", \"op\": \"set\", "
+    "\"features\": [{\"kind\": \"box\", \"x\": 0, \"z\": 3, "
+    "\"heading\": 0, \"sx\": 1, \"sz\": 1, \"height\": 0.1}]}},\n"
+    "  {\"t\": 2, \"msg\": {\"type\": \"reset\", \"seq\": 4}},\n"
+    "  {\"t\": 2, \"msg\": {\"type\": \"terrain\", \"op\": \"clear\"}},\n"
+    "  {\"t\": 3, \"msg\": {\"type\": \"end\"}}\n"
+    "]\n";
 
 static void test_parse(void)
 {
@@ -58,8 +59,9 @@ static void expect_error(const char *text, const char *want)
 
 static void test_errors(void)
 {
-    expect_error("[{\"t\":0,\"msg\":{\"type\":\"control\"}},\n{\"t\":1,\"msg\":{\"type\":\"end\"}}]",
-                 "b.json:1: entry 0: msg/dir: control needs dir or heading (missing_field)");
+    expect_error(
+        "[{\"t\":0,\"msg\":{\"type\":\"control\"}},\n{\"t\":1,\"msg\":{\"type\":\"end\"}}]",
+        "b.json:1: entry 0: msg/dir: control needs dir or heading (missing_field)");
     expect_error("[\n{\"t\":0,\"msg\":{\"type\":\"subscribe\",\"rate_hz\":10}},\n"
                  "{\"t\":1,\"msg\":{\"type\":\"end\"}}]",
                  "b.json:2: entry 0: msg/type: 'subscribe'");
