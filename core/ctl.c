@@ -674,7 +674,7 @@ static void synthesize(ctl *c, double dt, ctl_frame *out)
         leg_point_foot(dof, sw, c->lock_toe[sw]);
         for (int k = 0; k < 2; k++)
             dof[ankle_dof(sw) + k] = (1.0 - w) * natural[k] + w * dof[ankle_dof(sw) + k];
-        out->contact[sw] = 1;
+        out->contact[sw] = w >= 1.0; /* planted once it has settled flat */
     } else {
         blend_pole(dof, sw, c->lift_lock, c->lift_toe, wl, pole_sw);
         leg_reach(dof, sw, target, pole_sw, ctl_leg_buffer);

@@ -40,7 +40,8 @@ typedef struct ctl_config {
 typedef struct ctl_frame {
     double dof[SKEL_NDOF];  /* the 31-DOF pose, world root position */
     int stance;             /* SKEL_LEFT or SKEL_RIGHT */
-    int contact[2];         /* per foot: 1 when on the ground */
+    int contact[2];         /* per foot: 1 when planted (locked flat on the ground); a landing
+                             * foot counts once it has settled, at the latest at the switch */
     double com[3];          /* centre of mass (IPM point mass), world */
     double foot_current[3]; /* current stance pivot, world */
     double foot_next[3];    /* planned next footstep, world */
