@@ -38,7 +38,11 @@ static const double ctl_lift_tau = 0.15;   /* s: decay of the lifting foot's off
 static const double ctl_corr_tau = 0.06;   /* s: filter of the swing-foot correction */
 static const double ctl_clearance = 0.035; /* m: swing sole above terrain changes */
 static const double ctl_leg_buffer = 0.005;
+static const double ctl_max_rise = 0.21;     /* m: most a footstep climbs or drops (one stair) */
+static const double ctl_reach_margin = 0.02; /* m: planted legs stay this much short of straight */
 static const double ctl_heel_off = 0.03; /* m: data heel lift over which the stance foot rolls */
+
+enum { CTL_NGAIT = 4 };
 
 struct ctl_shared {
     const gpdm_model *model; /* NULL in ipm-only mode */
@@ -49,6 +53,11 @@ struct ctl_shared {
     double start_feat[FEAT_DIM]; /* the first pose after reset: a training frame at a switch */
     int start_stance;
     gen_step first; /* the step generated from start_feat (full and gpdm-only modes) */
+    /* Gaits: the data's walking speed first, then slower ones for stairs (a stair's run per
+     * step time), each with its periodic orbit. */
+    int ngait;
+    double gait_speed[CTL_NGAIT];
+    ipm_orbit gait_orbit[CTL_NGAIT];
 };
 
 struct ctl {
@@ -77,6 +86,7 @@ struct ctl {
     double land_off[3];               /* see step_prepare */
     double lift[3];                   /* swing ankle offset at lift-off, decaying */
     double lift_lock[3], lift_toe[3]; /* where the lifting foot stood */
+    double swivel[2];                 /* knee swivel of each planted leg (plant_foot) */
     double lift_ankle[2];             /* stance-end ankle angles of the lifting foot */
     int lift_pending;
     double corr[3]; /* filtered swing-foot correction toward the planned footstep */
@@ -85,6 +95,7 @@ struct ctl {
     double land_ankle_dofs[2];
     double swing_start[3]; /* ipm-only: where the swing foot lifted off */
     uint64_t frames;
+    int gait;            /* index into sh->gait_* */
     uint64_t governed;   /* switches at which govern_speed acted */
     uint64_t recoveries; /* times recover_if_lost reset the pendulum */
     double time;
@@ -179,20 +190,39 @@ static double foot_yaw(const double dof[SKEL_NDOF], int side)
     return heading_of(t[0] - a[0], t[2] - a[2]);
 }
 
+/* Stairs ahead (a level run shorter than a metre within 2.5 m): walk at the speed that takes
+ * one tread per step, the slowest gait not faster than that; else the data's speed. The
+ * pendulum's target changes, and its foot placement brakes toward it on the way there. */
+static void select_gait(ctl *c)
+{
+    double com[3];
+    ipm_com(&c->m, com);
+    double run = foot_shortest_run(c->terr, com, c->m.dir, 2.5), want = c->sh->gait_speed[0];
+    int g = 0;
+    if (run > 0.0) {
+        want = run / c->ip.step_time;
+        g = c->sh->ngait - 1;
+        for (int i = 0; i < c->sh->ngait; i++) {
+            if (c->sh->gait_speed[i] <= want) {
+                g = i;
+                break;
+            }
+        }
+    }
+    if (g == c->gait)
+        return;
+    c->gait = g;
+    c->m.p.speed = c->sh->gait_speed[g];
+    c->m.orbit = c->sh->gait_orbit[g];
+    c->orbit = c->m.orbit;
+}
+
 /* Plans the next footstep on the terrain (after ipm_plan or at the step start). */
 static void place_next(ctl *c)
 {
     double n[3];
     memcpy(n, c->m.next, sizeof n);
-    foot_place(c->terr, c->m.dir, n);
-    /* One tread per step: a footstep more than a stair's rise above or below the pivot is
-     * pulled back toward it onto the nearer level. */
-    double ux = sin(c->m.dir), uz = cos(c->m.dir);
-    for (int i = 0; i < 25 && fabs(n[1] - c->m.pivot[1]) > 0.2; i++) {
-        n[0] -= 0.02 * ux;
-        n[2] -= 0.02 * uz;
-        foot_place(c->terr, c->m.dir, n);
-    }
+    foot_place(c->terr, c->m.pivot, c->m.dir, ctl_max_rise, n);
     ipm_set_next(&c->m, n);
     /* The end-of-step state only changes at these events (no per-frame rotation of the
      * pendulum), so it is predicted here once rather than every frame. */
@@ -221,6 +251,8 @@ void ctl_reset(ctl *c)
     memset(c->lift, 0, sizeof c->lift);
     c->lift_pending = 0;
     c->landed = 0;
+    c->gait = 0;
+    c->orbit = c->sh->orbit;
     c->frames = 0;
     c->time = 0.0;
     c->desired = 0.0;
@@ -276,6 +308,16 @@ st_status ctl_shared_create(const gpdm_model *model, ctl_mode mode, ctl_shared *
     sh->model_fps = model_fps_of(model);
     ipm_params_default(&sh->ip);
     ipm_orbit_solve(&sh->ip, &sh->orbit);
+    static const double slower[CTL_NGAIT - 1] = {0.85, 0.65, 0.5};
+    sh->ngait = CTL_NGAIT;
+    sh->gait_speed[0] = sh->ip.speed;
+    sh->gait_orbit[0] = sh->orbit;
+    for (int g = 1; g < CTL_NGAIT; g++) {
+        ipm_params q = sh->ip;
+        q.speed = slower[g - 1];
+        sh->gait_speed[g] = q.speed;
+        ipm_orbit_solve(&q, &sh->gait_orbit[g]);
+    }
     if (sh->model) {
         pick_start(sh);
         gpdm_ws *ws = NULL;
@@ -421,6 +463,8 @@ static int ankle_dof(int side)
  * foot placement and made the steps alternate long and short. Counted in c->governed. */
 static void govern_speed(ctl *c)
 {
+    if (c->gait != 0)
+        return; /* near stairs the slower gait's foot placement is braking on purpose */
     double v[3], h[2] = {sin(c->m.frame_yaw), cos(c->m.frame_yaw)};
     ipm_com_velocity(&c->m, v);
     double vs = v[0] * h[0] + v[2] * h[1], ref = c->orbit.v_switch;
@@ -457,6 +501,8 @@ static void recover_if_lost(ctl *c)
     int stance = c->step.stance;
     uint64_t steps = c->m.steps;
     double t_total = c->m.time;
+    c->gait = 0;
+    c->orbit = c->sh->orbit;
     ipm_init(&c->m, &c->ip, &c->orbit, com[0], com[2], ground(c, com[0], com[2]), c->h.yaw, stance,
              c->step.k / c->model_fps);
     c->m.steps = steps;
@@ -492,6 +538,7 @@ static st_status do_switch(ctl *c, const double last_dof[SKEL_NDOF])
     c->m.next_T = c->ip.step_time;
     place_next(c);
     c->lift_pending = 1;
+    c->swivel[st] = 0.0;
     c->lift_ankle[0] = last_dof[ankle_dof(old)];
     c->lift_ankle[1] = last_dof[ankle_dof(old) + 1];
     leg_foot(last_dof, old, a, t);
@@ -540,6 +587,76 @@ static void blend_pole(const double dof[SKEL_NDOF], int side, const double ankle
         pole[k] = (1.0 - w) * (nn > 1e-9 ? nat[k] / nn : 0.0) + w * (nf > 1e-9 ? fw[k] / nf : 0.0);
 }
 
+/* Rotates v about the unit axis u by angle a (Rodrigues). */
+static void rotate_about(const double v[3], const double u[3], double a, double out[3])
+{
+    double ca = cos(a), sa = sin(a), d = u[0] * v[0] + u[1] * v[1] + u[2] * v[2];
+    double cr[3] = {u[1] * v[2] - u[2] * v[1], u[2] * v[0] - u[0] * v[2],
+                    u[0] * v[1] - u[1] * v[0]};
+    for (int k = 0; k < 3; k++)
+        out[k] = v[k] * ca + cr[k] * sa + u[k] * d * (1.0 - ca);
+}
+
+/* Solves the planted leg with the knee swivelled by phi about the hip-ankle line; returns the
+ * heel's sideways miss from under the locked ankle (m, signed). */
+static double plant_try(const ctl *c, const double in[SKEL_NDOF], double dof[SKEL_NDOF], int side,
+                        const double target[3], double phi)
+{
+    memcpy(dof, in, SKEL_NDOF * sizeof dof[0]);
+    const double *a = c->lock_ankle[side], *t = c->lock_toe[side];
+    double fw[3] = {t[0] - a[0], 0.0, t[2] - a[2]}, hip[3];
+    skel_pose p;
+    skel_fk_chain(dof, side == SKEL_LEFT ? SKEL_J_FEMUR_L : SKEL_J_FEMUR_R, &p);
+    memcpy(hip, p.pos[side == SKEL_LEFT ? SKEL_J_FEMUR_L : SKEL_J_FEMUR_R], sizeof hip);
+    double u[3] = {target[0] - hip[0], target[1] - hip[1], target[2] - hip[2]};
+    double n = sqrt(u[0] * u[0] + u[1] * u[1] + u[2] * u[2]);
+    double pole[3];
+    if (n > 1e-9) {
+        for (int k = 0; k < 3; k++)
+            u[k] /= n;
+        rotate_about(fw, u, phi, pole);
+    } else {
+        memcpy(pole, fw, sizeof pole);
+    }
+    leg_reach(dof, side, target, pole, ctl_leg_buffer);
+    leg_point_foot(dof, side, t);
+    double an[3], hn[3], tn[3];
+    leg_points(dof, side, an, hn, tn);
+    double fl = sqrt(fw[0] * fw[0] + fw[2] * fw[2]);
+    if (fl < 1e-9)
+        return 0.0;
+    /* Sideways axis of the foot, horizontal. */
+    return ((hn[0] - a[0]) * fw[2] - (hn[2] - a[2]) * fw[0]) / fl;
+}
+
+/* The planted foot: ankle on target, toe on its lock point, and the heel kept under the
+ * locked ankle by swivelling the knee (one secant step from the last frame's swivel): ankle
+ * and toe alone leave the foot free to roll, which walks its sole sideways. The knee starts
+ * along the locked foot, so that when the root turns over a planted foot the leg twists at
+ * the hip rather than asking the ankle for more twist than it has. */
+static void plant_foot(ctl *c, double dof[SKEL_NDOF], int side, const double target[3])
+{
+    double in[SKEL_NDOF], d1[SKEL_NDOF];
+    memcpy(in, dof, sizeof in);
+    double phi0 = c->swivel[side], h = 0.02;
+    double e0 = plant_try(c, in, dof, side, target, phi0);
+    if (fabs(e0) < 2e-4)
+        return;
+    double e1 = plant_try(c, in, d1, side, target, phi0 + h);
+    double phi = phi0;
+    if (fabs(e1 - e0) > 1e-9)
+        phi = phi0 - e0 * h / (e1 - e0);
+    /* Bounded per frame (a knee that swings round in one frame is worse than a heel a
+     * millimetre off) and overall. */
+    phi = fmax(phi0 - 0.3, fmin(phi0 + 0.3, phi));
+    phi = fmax(-1.2, fmin(1.2, phi));
+    double e2 = plant_try(c, in, d1, side, target, phi);
+    if (fabs(e2) < fabs(e0)) {
+        memcpy(dof, d1, sizeof d1);
+        c->swivel[side] = phi;
+    }
+}
+
 /* The knee cannot over-extend: where a locked foot is out of the leg's reach from the COM
  * height (double support at the end of a long step, a lower tread), the root goes down just
  * enough for the leg to reach it, minus the IK buffer. Feet checked: the stance foot, and the
@@ -549,7 +666,8 @@ static void lower_root_to_reach(const ctl *c, double dof[SKEL_NDOF], int stance)
     skel_pose p;
     skel_fk_chain(dof, SKEL_J_FEMUR_L, &p);
     skel_fk_chain(dof, SKEL_J_FEMUR_R, &p);
-    double reach = skel_thigh_length() + skel_shin_length() - 2.0 * ctl_leg_buffer, drop = 0.0;
+    /* A margin short of straight: a straight leg has no bend plane to steer the foot with. */
+    double reach = skel_thigh_length() + skel_shin_length() - ctl_reach_margin, drop = 0.0;
     double wsw = c->landed ? 1.0 : 0.0;
     double next_ankle[3] = {c->m.next[0], c->m.next[1] + skel_ankle_height(), c->m.next[2]};
     for (int side = 0; side < 2; side++) {
@@ -603,11 +721,8 @@ static void synthesize(ctl *c, double dt, ctl_frame *out)
     lower_root_to_reach(c, dof, stance);
     /* The knee points along the locked foot: when the root turns over a planted foot, the leg
      * twists at the hip with it instead of asking the ankle for more twist than it has. */
-    double pole[3] = {c->lock_toe[stance][0] - c->lock_ankle[stance][0], 0.0,
-                      c->lock_toe[stance][2] - c->lock_ankle[stance][2]};
-    leg_reach(dof, stance, st_target, pole, ctl_leg_buffer);
+    plant_foot(c, dof, stance, st_target);
     double pole_sw[3];
-    leg_point_foot(dof, stance, c->lock_toe[stance]);
 
     /* Swing foot. */
     double a_nat[3], toe_nat[3], target[3];
@@ -688,6 +803,22 @@ static void synthesize(ctl *c, double dt, ctl_frame *out)
                 dof[ankle_dof(sw) + k] += wl * (c->lift_ankle[k] - dof[ankle_dof(sw) + k]);
         }
         out->contact[sw] = 0;
+    }
+    /* The swing sole never goes into the ground: a heel-strike or toe-off pose held near the
+     * floor can put a sole point below it; lift the ankle by that much. */
+    {
+        double an[3], hn[3], tn[3];
+        leg_points(dof, sw, an, hn, tn);
+        double pen = fmax(ground(c, hn[0], hn[2]) - hn[1], ground(c, tn[0], tn[2]) - tn[1]);
+        if (pen > 0.0) {
+            double lifted[3] = {an[0], an[1] + pen, an[2]},
+                   dk[2] = {dof[ankle_dof(sw)], dof[ankle_dof(sw) + 1]};
+            double pl[3];
+            blend_pole(dof, sw, c->lock_ankle[sw], c->lock_toe[sw], 0.0, pl);
+            leg_reach(dof, sw, lifted, pl, ctl_leg_buffer);
+            dof[ankle_dof(sw)] = dk[0];
+            dof[ankle_dof(sw) + 1] = dk[1];
+        }
     }
     out->contact[stance] = 1;
     if (c->cfg.mode != CTL_MODE_IPM_ONLY) {
@@ -772,6 +903,7 @@ st_status ctl_step(ctl *c, ctl_frame *out)
                  * frame with the root, frame by frame, tipped it over on sharp turns). */
                 if (ev.dir_changed)
                     ipm_rotate(&c->m, c->m.dir - c->m.frame_yaw);
+                select_gait(c);
                 ipm_plan(&c->m);
                 place_next(c);
             }

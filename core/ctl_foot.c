@@ -6,46 +6,97 @@
 
 #include "skel.h"
 
-enum { FOOT_SCAN = 81 }; /* samples over +-0.4 m, 1 cm apart */
 
-void foot_place(const terrain *t, double dir, double next[3])
+/* Level runs of the ground along a line: from s0, n samples FOOT_DS apart. */
+enum { FOOT_MAX_RUNS = 64 };
+#define FOOT_DS 0.01
+typedef struct foot_run {
+    double lo, hi, h; /* extent along the line (m) and height */
+} foot_run;
+
+static int runs_along(const terrain *t, const double p[3], double dir, double s0, int n,
+                      foot_run *out)
 {
-    double ux = sin(dir), uz = cos(dir), h[FOOT_SCAN];
-    for (int i = 0; i < FOOT_SCAN; i++) {
-        double s = -0.4 + 0.01 * i;
-        h[i] = terrain_height(t, next[0] + s * ux, next[2] + s * uz);
-    }
-    /* Level run containing the ankle sample (index 40) or, if the ankle sits on an edge, the
-     * one the sole covers most. */
-    int best_lo = 40, best_hi = 40, best_cover = -1;
-    for (int i = 0; i < FOOT_SCAN;) {
-        int j = i;
-        while (j + 1 < FOOT_SCAN && fabs(h[j + 1] - h[i]) < 1e-3)
-            j++;
-        int lo_s = 40 - (int)lround(FOOT_HEEL_BACK * 100),
-            hi_s = 40 + (int)lround(FOOT_TOE_AHEAD * 100);
-        int cover = (j < hi_s ? j : hi_s) - (i > lo_s ? i : lo_s);
-        if (cover > best_cover) {
-            best_cover = cover;
-            best_lo = i;
-            best_hi = j;
+    double ux = sin(dir), uz = cos(dir);
+    int nr = 0;
+    double h0 = 0.0;
+    for (int i = 0; i < n; i++) {
+        double s = s0 + FOOT_DS * i;
+        double h = terrain_height(t, p[0] + s * ux, p[2] + s * uz);
+        if (i == 0 || fabs(h - h0) >= 1e-3) {
+            if (nr == FOOT_MAX_RUNS)
+                break;
+            out[nr].lo = s;
+            out[nr].h = h;
+            nr++;
+            h0 = h;
         }
-        i = j + 1;
+        out[nr - 1].hi = s;
     }
-    double lo = -0.4 + 0.01 * best_lo, hi = -0.4 + 0.01 * best_hi; /* run, relative to ankle */
-    double shift = 0.0;
-    if (hi - lo >= FOOT_HEEL_BACK + FOOT_TOE_AHEAD) {
-        if (-FOOT_HEEL_BACK < lo)
-            shift = lo + FOOT_HEEL_BACK + 0.01;
-        else if (FOOT_TOE_AHEAD > hi)
-            shift = hi - FOOT_TOE_AHEAD - 0.01;
-    } else {
-        shift = 0.5 * (lo + hi) - 0.5 * (FOOT_TOE_AHEAD - FOOT_HEEL_BACK);
+    return nr;
+}
+
+void foot_place(const terrain *t, const double pivot[3], double dir, double max_rise,
+                double next[3])
+{
+    double ux = sin(dir), uz = cos(dir);
+    double plan = (next[0] - pivot[0]) * ux + (next[2] - pivot[2]) * uz;
+    /* Runs on the line through the planned footstep, from beside the pivot to past the plan. */
+    double from[3] = {next[0] - plan * ux, 0.0, next[2] - plan * uz};
+    foot_run r[FOOT_MAX_RUNS];
+    int n = (int)((plan + 0.5) / FOOT_DS) + 1;
+    if (n < 2)
+        n = 2;
+    if (n > 400)
+        n = 400;
+    int nr = runs_along(t, from, dir, 0.0, n, r);
+    /* The sole's span at the plan; candidate runs: those reached before any level more than
+     * max_rise above or below the pivot (the foot cannot step past it), long enough for a
+     * sole or the last one; the one that holds the planned sole best wins, else the nearest. */
+    double sole = FOOT_HEEL_BACK + FOOT_TOE_AHEAD, best_cost = INFINITY;
+    int best = -1;
+    for (int i = 0; i < nr; i++) {
+        if (fabs(r[i].h - pivot[1]) > max_rise)
+            break;
+        if (r[i].hi - r[i].lo < 0.5 * sole && i + 1 < nr)
+            continue;
+        /* Shift needed to fit the sole [plan - heel, plan + toe] in the run (0 if it fits). */
+        double lo = r[i].lo + FOOT_HEEL_BACK + 0.01, hi = r[i].hi - FOOT_TOE_AHEAD - 0.01;
+        double want = plan;
+        if (hi < lo)
+            want = 0.5 * (r[i].lo + r[i].hi) - 0.5 * (FOOT_TOE_AHEAD - FOOT_HEEL_BACK);
+        else if (want < lo)
+            want = lo;
+        else if (want > hi)
+            want = hi;
+        if (want < 0.1)
+            continue; /* not ahead of the pivot */
+        double cost = fabs(want - plan);
+        if (cost < best_cost) {
+            best_cost = cost;
+            best = i;
+            next[0] = from[0] + want * ux;
+            next[2] = from[2] + want * uz;
+        }
     }
-    next[0] += shift * ux;
-    next[2] += shift * uz;
-    next[1] = terrain_height(t, next[0] + 0.5 * (FOOT_TOE_AHEAD - FOOT_HEEL_BACK) * ux,
-                             next[2] + 0.5 * (FOOT_TOE_AHEAD - FOOT_HEEL_BACK) * uz);
+    if (best < 0) {
+        next[1] = terrain_height(t, next[0], next[2]);
+        return;
+    }
+    next[1] = r[best].h;
+}
+
+double foot_shortest_run(const terrain *t, const double p[3], double dir, double dist)
+{
+    foot_run r[FOOT_MAX_RUNS];
+    int nr = runs_along(t, p, dir, 0.0, (int)(dist / FOOT_DS) + 1, r);
+    double best = 0.0;
+    for (int i = 1; i + 1 < nr; i++) {
+        double len = r[i].hi - r[i].lo + FOOT_DS;
+        if (len >= 0.1 && len <= 1.0 && (best == 0.0 || len < best))
+            best = len;
+    }
+    return best;
 }
 
 void foot_place_keep(const terrain *t, double p[3])

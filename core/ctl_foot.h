@@ -12,11 +12,17 @@
 #define FOOT_HEEL_BACK 0.05
 #define FOOT_TOE_AHEAD 0.21
 
-/* Moves a planned footstep (ankle ground point, in and out: next[0], next[2]; next[1] is set to
- * the ground height there) along the walking direction dir (heading, rad) so that the whole
- * sole stands on one level surface (a tread, a box top, the floor), by the smallest shift;
- * where the surface is shorter than the sole, the sole is centred on it. */
-void foot_place(const terrain *t, double dir, double next[3]);
+/* Puts a planned footstep (the ankle's ground point: next[0], next[2] in and out; next[1]
+ * set to the ground height there) on the terrain: along the walking direction dir (rad) it
+ * moves to the level surface (a tread, a box top, the floor) nearest the plan that holds the
+ * whole sole, never past a level more than max_rise above or below the stance pivot, so that
+ * stairs are taken one tread per step; a surface shorter than the sole gets it centred. */
+void foot_place(const terrain *t, const double pivot[3], double dir, double max_rise,
+                double next[3]);
+
+/* Length of the shortest level run (a stair tread) along dir within dist of p, not counting
+ * the run p stands on and the one the window cuts; 0 when there is none (flat ahead). */
+double foot_shortest_run(const terrain *t, const double p[3], double dir, double dist);
 
 /* Sets p[1] to the ground height under the sole of a foot at ankle point p (x, z). */
 void foot_place_keep(const terrain *t, double p[3]);
