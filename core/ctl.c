@@ -251,6 +251,9 @@ void ctl_reset(ctl *c)
     memset(c->lift, 0, sizeof c->lift);
     c->lift_pending = 0;
     c->landed = 0;
+    c->swivel[0] = c->swivel[1] = 0.0;
+    memset(c->lift_lock, 0, sizeof c->lift_lock);
+    memset(c->lift_toe, 0, sizeof c->lift_toe);
     c->gait = 0;
     c->orbit = c->sh->orbit;
     c->frames = 0;
