@@ -19,7 +19,7 @@ void ipm_params_default(ipm_params *p)
     p->step_time = 0.59;
     p->step_width = 0.15;
     p->max_turn = IPM_PI / 4.0;
-    p->substep = 1.0 / 240.0;
+    p->substep = 1.0 / 120.0;
     p->step_min = 0.15;
     p->step_max = 0.95;
     p->rigid = 0;

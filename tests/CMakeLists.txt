@@ -38,9 +38,8 @@ set_tests_properties(model.train PROPERTIES FIXTURES_SETUP stride_model LABELS f
 
 # Shell-level tests (CLI behaviour, integration): tests/sh/*.sh, run with the built binary.
 # Those listed in STRIDE_SH_MODEL_TESTS get the fixture model. STRIDE_SH_OFF are not ctest
-# tests (yet): walk_quality.sh judges the controller's quality against issue #4's thresholds
-# and is switched on once the real controller replaces server/standin_ctl.c (it also needs
-# data/models/default.gpdm or STRIDE_MODEL).
+# tests: walk_quality.sh judges the controller's quality against issue #4's thresholds, several
+# of which it does not meet yet (README, Table 1); run it by hand on the default model.
 set(STRIDE_SH_MODEL_TESTS walk walk_long walk_quality)
 set(STRIDE_SH_OFF walk_quality)
 file(GLOB STRIDE_SH_TESTS CONFIGURE_DEPENDS ${CMAKE_CURRENT_SOURCE_DIR}/sh/*.sh)

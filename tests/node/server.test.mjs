@@ -173,8 +173,7 @@ test('control: the heading follows the commanded direction', async () => {
   c.close();
 });
 
-// With the stand-in controller (server/standin_ctl.c) the root just follows the ground height;
-// the same assertions hold for the real controller, which must step up the flight.
+// The controller steps up the flight: its footsteps land on the treads.
 test('terrain: a staircase ahead makes the root rise by its height', async () => {
   const c = await client();
   await c.waitFor(() => c.frames.length >= 5, 3000);

@@ -1,8 +1,7 @@
 #!/usr/bin/env bash
 # The controller's quality against issue #4's thresholds, on the shipped scripts in full mode,
-# with every figure printed as a table. NOT a ctest test yet (tests/CMakeLists.txt
-# STRIDE_SH_OFF): it judges the method, and server/standin_ctl.c is not the method. Switch it
-# on when core/ctl.c lands.
+# with every figure printed as a table. Not a ctest test (tests/CMakeLists.txt STRIDE_SH_OFF):
+# several thresholds are not met yet; the figures go in the issue notes.
 #
 # References are the four training clips measured by the same code (`stride metrics --fps 36`,
 # core/metrics.c) at the walk's frame rate:

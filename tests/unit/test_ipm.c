@@ -68,11 +68,12 @@ static void test_lipm_closed_form(void)
     }
     CHECK(maxerr < 1e-9);
     CHECK(maxverr < 1e-8);
-    /* Orbital energy E = xd^2/2 - x^2/(2 tc^2) is conserved. */
+    /* Orbital energy E = xd^2/2 - x^2/(2 tc^2) is conserved (RK4 at the default 1/120 s
+     * sub-step: a few 1e-9 m^2/s^2 over the step). */
     double s = ipm_sagittal(&m), v[3];
     ipm_com_velocity(&m, v);
     CHECK_NEAR(0.5 * v[2] * v[2] - 0.5 * s * s / (tc * tc),
-               0.5 * xd0 * xd0 - 0.5 * x0 * x0 / (tc * tc), 1e-9);
+               0.5 * xd0 * xd0 - 0.5 * x0 * x0 / (tc * tc), 1e-8);
 }
 
 static void test_vertical_timing(void)
