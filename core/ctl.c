@@ -38,6 +38,7 @@ static const double ctl_lift_tau = 0.15;   /* s: decay of the lifting foot's off
 static const double ctl_corr_tau = 0.06;   /* s: filter of the swing-foot correction */
 static const double ctl_clearance = 0.035; /* m: swing sole above terrain changes */
 static const double ctl_leg_buffer = 0.005;
+static const double ctl_drop_soft = 0.015;   /* m: rounding of the root's reach limit */
 static const double ctl_max_rise = 0.21;     /* m: most a footstep climbs or drops (one stair) */
 static const double ctl_reach_margin = 0.02; /* m: planted legs stay this much short of straight */
 static const double ctl_heel_off = 0.03; /* m: data heel lift over which the stance foot rolls */
@@ -79,7 +80,7 @@ struct ctl {
     heading h;
     double desired;
     gen_step step;
-    double blend[FEAT_DIM]; /* pose offset at the step start, decaying */
+    double blend[FEAT_DIM], blend_v[FEAT_DIM]; /* pose offset and rate at the step start */
     double lock_ankle[2][3], lock_toe[2][3];
     double stance_target[3];          /* this frame's stance ankle target (heel-off included) */
     double end_com[3], end_vel[3];    /* predicted COM state at the end of the step */
@@ -87,6 +88,7 @@ struct ctl {
     double lift[3];                   /* swing ankle offset at lift-off, decaying */
     double lift_lock[3], lift_toe[3]; /* where the lifting foot stood */
     double swivel[2];                 /* knee swivel of each planted leg (plant_foot) */
+    double plant_pole[2][3];          /* the knee direction plant_foot last used */
     double lift_ankle[2];             /* stance-end ankle angles of the lifting foot */
     int lift_pending;
     double corr[3]; /* filtered swing-foot correction toward the planned footstep */
@@ -112,13 +114,26 @@ void ctl_config_default(ctl_config *cfg)
     cfg->shared = NULL;
 }
 
+/* 0 to 1 with zero slope and curvature at both ends (C2), so that ramps in the constraints
+ * add no acceleration steps. */
 static double smooth01(double u)
 {
     if (u <= 0.0)
         return 0.0;
     if (u >= 1.0)
         return 1.0;
-    return u * u * (3.0 - 2.0 * u);
+    return u * u * u * (u * (6.0 * u - 15.0) + 10.0);
+}
+
+/* An offset that starts at p with rate v and dies out critically damped:
+ * f(t) = (p + (v + p/tau) t) e^(-t/tau); *df gets f'(t). Matching both value and rate at a
+ * seam keeps the motion C1 there (inertialization); a plain exponential jumps the rate. */
+static double inert(double p, double v, double t, double tau, double *df)
+{
+    double e = exp(-t / tau), a = v + p / tau;
+    if (df)
+        *df = (v - a * t / tau) * e;
+    return (p + a * t) * e;
 }
 
 static double model_fps_of(const gpdm_model *m)
@@ -247,11 +262,13 @@ static void step_prepare(ctl *c);
 void ctl_reset(ctl *c)
 {
     memset(c->blend, 0, sizeof c->blend);
+    memset(c->blend_v, 0, sizeof c->blend_v);
     memset(c->corr, 0, sizeof c->corr);
     memset(c->lift, 0, sizeof c->lift);
     c->lift_pending = 0;
     c->landed = 0;
     c->swivel[0] = c->swivel[1] = 0.0;
+    memset(c->plant_pole, 0, sizeof c->plant_pole);
     memset(c->lift_lock, 0, sizeof c->lift_lock);
     memset(c->lift_toe, 0, sizeof c->lift_toe);
     c->gait = 0;
@@ -518,6 +535,30 @@ static void recover_if_lost(ctl *c)
     memset(c->corr, 0, sizeof c->corr);
 }
 
+/* The current step's last pose and its rate (per second, backward difference). */
+static void end_of_step(const ctl *c, double end[FEAT_DIM], double endv[FEAT_DIM])
+{
+    int k = c->step.k;
+    for (int d = 0; d < FEAT_DIM; d++) {
+        end[d] = c->step.feat[k][d];
+        endv[d] = (c->step.feat[k][d] - c->step.feat[k - 1][d]) * c->model_fps;
+    }
+}
+
+/* At a switch: the new step starts where the displayed pose is (old step's end plus what is
+ * left of its offset), at the displayed rate; the difference to the new step's own start
+ * becomes the new offset. */
+static void carry_blend(ctl *c, const double end[FEAT_DIM], const double endv[FEAT_DIM],
+                        double t_old)
+{
+    for (int d = 0; d < FEAT_DIM; d++) {
+        double df, f = inert(c->blend[d], c->blend_v[d], t_old, ctl_blend_tau, &df);
+        double v0 = (c->step.feat[1][d] - c->step.feat[0][d]) * c->model_fps;
+        c->blend[d] = end[d] + f - c->step.feat[0][d];
+        c->blend_v[d] = endv[d] + df - v0;
+    }
+}
+
 /* Support switch: the landed swing foot becomes the pivot, the next step is generated. */
 static st_status do_switch(ctl *c, const double last_dof[SKEL_NDOF])
 {
@@ -527,15 +568,14 @@ static st_status do_switch(ctl *c, const double last_dof[SKEL_NDOF])
     double p[3] = {a[0], ground(c, a[0], a[2]), a[2]};
     flat_foot_at(p, foot_yaw(last_dof, st), c->lock_ankle[st], c->lock_toe[st]);
     ipm_set_next(&c->m, p);
-    double end[FEAT_DIM];
-    memcpy(end, c->step.feat[c->step.k], sizeof end);
+    double end[FEAT_DIM], endv[FEAT_DIM], t_old = c->m.t;
+    end_of_step(c, end, endv);
     st_status s = new_step(c, end, st);
     if (s != ST_OK)
         return s;
     step_prepare(c);
     if (c->cfg.mode != CTL_MODE_IPM_ONLY)
-        for (int d = 0; d < FEAT_DIM; d++)
-            c->blend[d] = end[d] - c->step.feat[0][d] + c->blend[d] * exp(-c->m.t / ctl_blend_tau);
+        carry_blend(c, end, endv, t_old);
     ipm_switch(&c->m, c->step.k / c->model_fps);
     govern_speed(c);
     c->m.next_T = c->ip.step_time;
@@ -579,13 +619,13 @@ static void step_prepare(ctl *c)
 
 /* A knee direction between the pose's own (w = 0) and the locked foot's forward direction
  * (w = 1): blending it at landing and lift-off keeps the knee from flipping in one frame. */
-static void blend_pole(const double dof[SKEL_NDOF], int side, const double ankle[3],
-                       const double toe[3], double w, double pole[3])
+static void blend_pole(const double dof[SKEL_NDOF], int side, const double fw[3], double w,
+                       double pole[3])
 {
-    double nat[3], fw[3] = {toe[0] - ankle[0], 0.0, toe[2] - ankle[2]};
+    double nat[3];
     leg_knee_dir(dof, side, nat);
     double nn = sqrt(nat[0] * nat[0] + nat[1] * nat[1] + nat[2] * nat[2]);
-    double nf = sqrt(fw[0] * fw[0] + fw[2] * fw[2]);
+    double nf = sqrt(fw[0] * fw[0] + fw[1] * fw[1] + fw[2] * fw[2]);
     for (int k = 0; k < 3; k++)
         pole[k] = (1.0 - w) * (nn > 1e-9 ? nat[k] / nn : 0.0) + w * (nf > 1e-9 ? fw[k] / nf : 0.0);
 }
@@ -603,7 +643,7 @@ static void rotate_about(const double v[3], const double u[3], double a, double 
 /* Solves the planted leg with the knee swivelled by phi about the hip-ankle line; returns the
  * heel's sideways miss from under the locked ankle (m, signed). */
 static double plant_try(const ctl *c, const double in[SKEL_NDOF], double dof[SKEL_NDOF], int side,
-                        const double target[3], double phi)
+                        const double target[3], double phi, double used[3])
 {
     memcpy(dof, in, SKEL_NDOF * sizeof dof[0]);
     const double *a = c->lock_ankle[side], *t = c->lock_toe[side];
@@ -621,6 +661,7 @@ static double plant_try(const ctl *c, const double in[SKEL_NDOF], double dof[SKE
     } else {
         memcpy(pole, fw, sizeof pole);
     }
+    memcpy(used, pole, sizeof pole);
     leg_reach(dof, side, target, pole, ctl_leg_buffer);
     leg_point_foot(dof, side, t);
     double an[3], hn[3], tn[3];
@@ -641,11 +682,12 @@ static void plant_foot(ctl *c, double dof[SKEL_NDOF], int side, const double tar
 {
     double in[SKEL_NDOF], d1[SKEL_NDOF];
     memcpy(in, dof, sizeof in);
-    double phi0 = c->swivel[side], h = 0.02;
-    double e0 = plant_try(c, in, dof, side, target, phi0);
+    double phi0 = c->swivel[side], h = 0.02, p0[3], p1[3];
+    double e0 = plant_try(c, in, dof, side, target, phi0, p0);
+    memcpy(c->plant_pole[side], p0, sizeof p0);
     if (fabs(e0) < 2e-4)
         return;
-    double e1 = plant_try(c, in, d1, side, target, phi0 + h);
+    double e1 = plant_try(c, in, d1, side, target, phi0 + h, p1);
     double phi = phi0;
     if (fabs(e1 - e0) > 1e-9)
         phi = phi0 - e0 * h / (e1 - e0);
@@ -653,11 +695,23 @@ static void plant_foot(ctl *c, double dof[SKEL_NDOF], int side, const double tar
      * millimetre off) and overall. */
     phi = fmax(phi0 - 0.3, fmin(phi0 + 0.3, phi));
     phi = fmax(-1.2, fmin(1.2, phi));
-    double e2 = plant_try(c, in, d1, side, target, phi);
+    double e2 = plant_try(c, in, d1, side, target, phi, p1);
     if (fabs(e2) < fabs(e0)) {
         memcpy(dof, d1, sizeof d1);
         c->swivel[side] = phi;
+        memcpy(c->plant_pole[side], p1, sizeof p1);
     }
+}
+
+/* max(x, 0) with the corner rounded over +-w (C1): the root starts down a little before the
+ * leg is at its limit instead of with a kink. */
+static double soft_pos(double x, double w)
+{
+    if (x <= -w)
+        return 0.0;
+    if (x >= w)
+        return x;
+    return (x + w) * (x + w) / (4.0 * w);
 }
 
 /* The knee cannot over-extend: where a locked foot is out of the leg's reach from the COM
@@ -671,7 +725,11 @@ static void lower_root_to_reach(const ctl *c, double dof[SKEL_NDOF], int stance)
     skel_fk_chain(dof, SKEL_J_FEMUR_R, &p);
     /* A margin short of straight: a straight leg has no bend plane to steer the foot with. */
     double reach = skel_thigh_length() + skel_shin_length() - ctl_reach_margin, drop = 0.0;
-    double wsw = c->landed ? 1.0 : 0.0;
+    /* The landing foot's reach counts in as it settles, not all at once. */
+    int land = c->step.land > 0 ? c->step.land : 1;
+    double settle =
+        c->step.k > land ? (c->m.t * c->model_fps - land) / (double)(c->step.k - land) : 1.0;
+    double wsw = c->landed ? smooth01(settle) : 0.0;
     double next_ankle[3] = {c->m.next[0], c->m.next[1] + skel_ankle_height(), c->m.next[2]};
     for (int side = 0; side < 2; side++) {
         double w = side == stance ? 1.0 : wsw;
@@ -685,7 +743,7 @@ static void lower_root_to_reach(const ctl *c, double dof[SKEL_NDOF], int stance)
         if (dh2 >= reach * reach)
             continue; /* beyond any height: the IK clamps */
         double ymax = a[1] + sqrt(reach * reach - dh2);
-        drop = fmax(drop, w * (hip[1] - ymax));
+        drop = fmax(drop, w * soft_pos(hip[1] - ymax, ctl_drop_soft));
     }
     dof[SKEL_ROOT_Y] -= drop;
 }
@@ -702,9 +760,8 @@ static void synthesize(ctl *c, double dt, ctl_frame *out)
         memcpy(f, c->start_feat, sizeof f);
     } else {
         interp_feat(c, u, f);
-        double w = exp(-c->m.t / ctl_blend_tau);
         for (int d = 0; d < FEAT_DIM; d++)
-            f[d] += w * c->blend[d];
+            f[d] += inert(c->blend[d], c->blend_v[d], c->m.t, ctl_blend_tau, NULL);
     }
     feat_frame_to_dof(f, com[0], com[2], c->h.yaw, dof);
     dof[SKEL_ROOT_Y] = com[1];
@@ -739,7 +796,9 @@ static void synthesize(ctl *c, double dt, ctl_frame *out)
             c->lift[k] = c->lock_ankle[sw][k] - a_nat[k];
         c->lift_pending = 0;
     }
-    double wl = exp(-c->m.t / ctl_lift_tau);
+    /* The lift-off offset dies out smoothly and is gone by the landing, where the foot must
+     * be exactly on its footstep. */
+    double wl = inert(1.0, 0.0, c->m.t, ctl_lift_tau, NULL) * (1.0 - smooth01(u / land));
     if (!c->landed) {
         double P[3] = {c->m.next[0], c->m.next[1] + ah, c->m.next[2]};
         double s = u / land;
@@ -786,7 +845,9 @@ static void synthesize(ctl *c, double dt, ctl_frame *out)
         double w = smooth01(k1);
         memcpy(target, c->lock_ankle[sw], sizeof target);
         target[1] = (1.0 - w) * c->land_y0 + w * c->lock_ankle[sw][1];
-        blend_pole(dof, sw, c->lock_ankle[sw], c->lock_toe[sw], w, pole_sw);
+        double fw[3] = {c->lock_toe[sw][0] - c->lock_ankle[sw][0], 0.0,
+                        c->lock_toe[sw][2] - c->lock_ankle[sw][2]};
+        blend_pole(dof, sw, fw, w, pole_sw);
         leg_reach(dof, sw, target, pole_sw, ctl_leg_buffer);
         double natural[2] = {dof[ankle_dof(sw)], dof[ankle_dof(sw) + 1]};
         leg_point_foot(dof, sw, c->lock_toe[sw]);
@@ -794,7 +855,7 @@ static void synthesize(ctl *c, double dt, ctl_frame *out)
             dof[ankle_dof(sw) + k] = (1.0 - w) * natural[k] + w * dof[ankle_dof(sw) + k];
         out->contact[sw] = w >= 1.0; /* planted once it has settled flat */
     } else {
-        blend_pole(dof, sw, c->lift_lock, c->lift_toe, wl, pole_sw);
+        blend_pole(dof, sw, c->plant_pole[sw], wl, pole_sw);
         leg_reach(dof, sw, target, pole_sw, ctl_leg_buffer);
         if (c->cfg.mode == CTL_MODE_IPM_ONLY) {
             double tt[3] = {target[0] + foot_toe_reach() * sin(c->h.yaw), target[1] - ah,
@@ -817,7 +878,7 @@ static void synthesize(ctl *c, double dt, ctl_frame *out)
             double lifted[3] = {an[0], an[1] + pen, an[2]},
                    dk[2] = {dof[ankle_dof(sw)], dof[ankle_dof(sw) + 1]};
             double pl[3];
-            blend_pole(dof, sw, c->lock_ankle[sw], c->lock_toe[sw], 0.0, pl);
+            blend_pole(dof, sw, c->plant_pole[sw], 0.0, pl);
             leg_reach(dof, sw, lifted, pl, ctl_leg_buffer);
             dof[ankle_dof(sw)] = dk[0];
             dof[ankle_dof(sw) + 1] = dk[1];
@@ -841,13 +902,12 @@ static st_status step_gpdm_only(ctl *c, double dt, ctl_frame *out)
 {
     double u = c->m.t * c->model_fps;
     if (u >= c->step.k) {
-        double end[FEAT_DIM];
-        memcpy(end, c->step.feat[c->step.k], sizeof end);
+        double end[FEAT_DIM], endv[FEAT_DIM], t_old = c->m.t;
+        end_of_step(c, end, endv);
         st_status s = new_step(c, end, 1 - c->step.stance);
         if (s != ST_OK)
             return s;
-        for (int d = 0; d < FEAT_DIM; d++)
-            c->blend[d] = end[d] - c->step.feat[0][d];
+        carry_blend(c, end, endv, t_old);
         c->m.t = (u - c->step.k >= 0 ? 0.0 : 0.0);
         c->m.steps++;
         if (fabs(heading_wrap(c->desired - c->h.yaw)) > 1e-9)
@@ -859,9 +919,8 @@ static st_status step_gpdm_only(ctl *c, double dt, ctl_frame *out)
     heading_step(&c->h);
     double f[FEAT_DIM];
     interp_feat(c, u, f);
-    double w = exp(-c->m.t / ctl_blend_tau);
     for (int d = 0; d < FEAT_DIM; d++)
-        f[d] += w * c->blend[d];
+        f[d] += inert(c->blend[d], c->blend_v[d], c->m.t, ctl_blend_tau, NULL);
     double yaw = c->h.yaw;
     c->gx += dt * (f[FEAT_VEL_FWD] * sin(yaw) + f[FEAT_VEL_LAT] * cos(yaw));
     c->gz += dt * (f[FEAT_VEL_FWD] * cos(yaw) - f[FEAT_VEL_LAT] * sin(yaw));
