@@ -5,10 +5,12 @@
 # and the load generator's own CPU (it runs on the same machine).
 #
 # usage: bench/load.sh [--clients N] [--duration S] [--formats "binary json"] [--threads T]
-#                      [--build DIR] [--fps F]
+#                      [--build DIR] [--fps F] [--model FILE|none]
+# The model defaults to data/models/default.gpdm (full mode); --model none runs ipm-only.
 set -euo pipefail
 root=$(cd "$(dirname "$0")/.." && pwd)
 clients=1000 duration=20 formats="binary json" threads="" build="$root/build/release" fps=36
+model=$root/data/models/default.gpdm
 while [ $# -gt 0 ]; do
     case $1 in
     --clients) clients=$2; shift 2 ;;
@@ -17,7 +19,8 @@ while [ $# -gt 0 ]; do
     --threads) threads=$2; shift 2 ;;
     --build) build=$2; shift 2 ;;
     --fps) fps=$2; shift 2 ;;
-    -h|--help) sed -n '2,9p' "$0" | sed 's/^# \{0,1\}//'; exit 0 ;;
+    --model) model=$2; shift 2 ;;
+    -h|--help) sed -n '2,10p' "$0" | sed 's/^# \{0,1\}//'; exit 0 ;;
     *) echo "load.sh: unknown option $1" >&2; exit 2 ;;
     esac
 done
@@ -34,6 +37,10 @@ trap 'kill "$srv" 2>/dev/null || true; wait 2>/dev/null || true; rm -rf "$tmp"' 
 args=(serve --host 127.0.0.1 --port 0 --fps "$fps" --max-sessions $((clients + 16))
       --max-per-ip $((clients + 16)) --port-file "$tmp/port")
 [ -n "$threads" ] && args+=(--threads "$threads")
+if [ "$model" != none ]; then
+    [ -f "$model" ] || { echo "load.sh: no model at $model (stride train, or --model none)" >&2; exit 1; }
+    args+=(--model "$model")
+fi
 OPENBLAS_NUM_THREADS=1 "$stride" "${args[@]}" >"$tmp/server.log" 2>&1 &
 srv=$!
 for _ in $(seq 100); do [ -s "$tmp/port" ] && break; sleep 0.05; done
