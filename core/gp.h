@@ -80,6 +80,23 @@ st_status gp_rbf_grad(const double *kinv, const double *t, const double *e, size
                       double c1, double c2, const double *x, size_t ldx, size_t q, double gamma,
                       double *kx, double *scratch, double *gx, size_t ldgx, gp_grad_sums *sums);
 
+/* The instruction set of the kernel pass and the gradient pass: the widest the CPU has
+ * (AUTO, what the functions above use) or a given one (one the CPU lacks runs generic code).
+ * Every choice gives the same bits; tests check that. */
+typedef enum gp_isa { GP_ISA_AUTO = 0, GP_ISA_GENERIC, GP_ISA_AVX2, GP_ISA_AVX512 } gp_isa;
+
+/* Nonzero when this CPU can run isa (AUTO and GENERIC always). */
+int gp_isa_available(gp_isa isa);
+
+void gp_fy_build_isa(gp_isa isa, const double *x, size_t ldx, size_t n, size_t q,
+                     const gp_fy_hyp *h, double *e, double *k, size_t ld);
+void gp_fx_build_isa(gp_isa isa, const double *x, size_t ldx, size_t n, size_t q,
+                     const gp_fx_hyp *h, double *e, double *k, size_t ld);
+st_status gp_rbf_grad_isa(gp_isa isa, const double *kinv, const double *t, const double *e,
+                          size_t ld, size_t n, double c1, double c2, const double *x, size_t ldx,
+                          size_t q, double gamma, double *kx, double *scratch, double *gx,
+                          size_t ldgx, gp_grad_sums *sums);
+
 /* Kernel vector of one query point xs (q entries) against n points x:
  *   k_i = amp exp(-gamma/2 |xs - x_i|^2) + a_lin xs.x_i    (a_lin = 0 for k_Y).   */
 void gp_kvec(const double *xs, const double *x, size_t ldx, size_t n, size_t q, double gamma,

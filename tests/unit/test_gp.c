@@ -1,6 +1,7 @@
 /* test_gp.c - kernels, kernel matrices, their gradients (against finite differences) and GP
  * prediction (against an explicit inverse). */
 #include <math.h>
+#include <stdio.h>
 #include <stdlib.h>
 #include <string.h>
 
@@ -272,12 +273,77 @@ static void test_prediction(void)
     }
 }
 
+/* Every instruction set gives the same bits as the generic code: kernel builds and the
+ * gradient pass, for sizes around the vector widths (tails of 0..7 rows) and several q. */
+static void test_isa_same_bits(void)
+{
+    enum { NMAX = 29, QMAX = 5 };
+    static double x[NMAX * QMAX], e0[NMAX * NMAX], k0[NMAX * NMAX], e1[NMAX * NMAX],
+        k1[NMAX * NMAX], pk[NMAX * NMAX], tt[NMAX * NMAX];
+    static double gx0[NMAX * QMAX], gx1[NMAX * QMAX], kx0[NMAX * QMAX], kx1[NMAX * QMAX];
+    static double sc[NMAX * (QMAX + 1)];
+    const gp_isa isas[2] = {GP_ISA_AVX2, GP_ISA_AVX512};
+    int checked = 0;
+    for (int ai = 0; ai < 2; ai++) {
+        gp_isa isa = isas[ai];
+        if (!gp_isa_available(isa))
+            continue;
+        for (size_t q = 1; q <= QMAX; q++) {
+            for (size_t n = 1; n <= NMAX; n += (n < 20 ? 1 : 3)) {
+                for (size_t i = 0; i < n * q; i++)
+                    x[i] = sin(0.77 * (double)i + 0.3 * (double)q) * 1.5;
+                for (size_t i = 0; i < n * n; i++) {
+                    pk[i] = cos(0.37 * (double)i);
+                    tt[i] = sin(0.21 * (double)i + 0.1);
+                }
+                gp_fy_hyp hy = {0.9, 20.0};
+                gp_fx_hyp hx = {0.4, 0.6, 0.8, 50.0};
+                int same = 1;
+                gp_fy_build_isa(GP_ISA_GENERIC, x, n, n, q, &hy, e0, k0, n);
+                gp_fy_build_isa(isa, x, n, n, q, &hy, e1, k1, n);
+                for (size_t j = 0; j < n; j++)
+                    for (size_t i = j; i < n; i++)
+                        same &= memcmp(&e0[i + j * n], &e1[i + j * n], sizeof(double)) == 0 &&
+                                memcmp(&k0[i + j * n], &k1[i + j * n], sizeof(double)) == 0;
+                gp_fx_build_isa(GP_ISA_GENERIC, x, n, n, q, &hx, e0, k0, n);
+                gp_fx_build_isa(isa, x, n, n, q, &hx, e1, k1, n);
+                for (size_t j = 0; j < n; j++)
+                    for (size_t i = j; i < n; i++)
+                        same &= memcmp(&e0[i + j * n], &e1[i + j * n], sizeof(double)) == 0 &&
+                                memcmp(&k0[i + j * n], &k1[i + j * n], sizeof(double)) == 0;
+                for (int with_kx = 0; with_kx < 2; with_kx++) {
+                    gp_grad_sums s0, s1;
+                    memset(gx0, 0, sizeof gx0);
+                    memset(gx1, 0, sizeof gx1);
+                    CHECK_EQ_INT(gp_rbf_grad_isa(GP_ISA_GENERIC, pk, tt, e0, n, n, 2.0, 0.5, x, n,
+                                                 q, hx.gamma, with_kx ? kx0 : NULL, sc, gx0, n,
+                                                 &s0),
+                                 ST_OK);
+                    CHECK_EQ_INT(gp_rbf_grad_isa(isa, pk, tt, e0, n, n, 2.0, 0.5, x, n, q, hx.gamma,
+                                                 with_kx ? kx1 : NULL, sc, gx1, n, &s1),
+                                 ST_OK);
+                    same &= memcmp(gx0, gx1, n * q * sizeof(double)) == 0;
+                    same &= memcmp(&s0, &s1, sizeof s0) == 0;
+                    if (with_kx)
+                        same &= memcmp(kx0, kx1, n * q * sizeof(double)) == 0;
+                }
+                CHECK(same);
+                checked++;
+            }
+        }
+    }
+    printf("  %d size/q cases checked against the generic code (AVX2 %s, AVX-512 %s)\n", checked,
+           gp_isa_available(GP_ISA_AVX2) ? "yes" : "no",
+           gp_isa_available(GP_ISA_AVX512) ? "yes" : "no");
+}
+
 int main(void)
 {
     mat_blas_set_threads(1);
     RUN(test_kernel_matrices);
     RUN(test_kernel_gradient);
     RUN(test_exp);
+    RUN(test_isa_same_bits);
     RUN(test_prediction);
     return test_summary();
 }
