@@ -242,8 +242,9 @@ static int bench_train(int argc, char **argv)
     }
     size_t n = ts.n, d = ts.d, q = 4;
     printf("bench train: %zu clips, %zu frames, d = %zu, q = %zu (data loaded in %.2f s); load "
-           "average %s\n",
-           ts.nclips, n, d, q, bench_now(NULL) - t0, bench_loadavg(lbuf, sizeof lbuf));
+           "average %s; BLAS kernels %s\n",
+           ts.nclips, n, d, q, bench_now(NULL) - t0, bench_loadavg(lbuf, sizeof lbuf),
+           mat_blas_core());
     mat_blas_set_threads(1);
     gpdm_exec ex;
     pe = pair_exec_create();

@@ -78,4 +78,8 @@ st_status mat_sym_eig(double *a, size_t n, size_t lda, double *w);
  * also what makes results independent of OPENBLAS_NUM_THREADS. */
 void mat_blas_set_threads(int n);
 
+/* The BLAS's name for the kernels it runs (OpenBLAS: the core type, e.g. "Haswell"; set by
+ * OPENBLAS_CORETYPE or detected at load), for benchmark reports. */
+const char *mat_blas_core(void);
+
 #endif
