@@ -483,13 +483,16 @@ static int ankle_dof(int side)
  * foot placement and made the steps alternate long and short. Counted in c->governed. */
 static void govern_speed(ctl *c)
 {
-    if (c->gait != 0)
-        return; /* near stairs the slower gait's foot placement is braking on purpose */
     double v[3], h[2] = {sin(c->m.frame_yaw), cos(c->m.frame_yaw)};
     ipm_com_velocity(&c->m, v);
     double vs = v[0] * h[0] + v[2] * h[1], ref = c->orbit.v_switch;
     double lo = 0.7 * ref, hi = 1.3 * ref, want = vs;
-    if (vs > hi)
+    int flight = fabs(c->m.next[1] - c->m.pivot[1]) > 0.01;
+    if (c->gait != 0 && !flight)
+        return; /* approaching stairs the slower gait's foot placement brakes on purpose */
+    if (flight)
+        want = ref; /* on a flight the footsteps are the treads': the speed must match them */
+    else if (vs > hi)
         want = vs - 0.5 * (vs - hi);
     else if (vs < lo)
         want = vs + 0.5 * (lo - vs);
@@ -577,9 +580,10 @@ static st_status do_switch(ctl *c, const double last_dof[SKEL_NDOF])
     if (c->cfg.mode != CTL_MODE_IPM_ONLY)
         carry_blend(c, end, endv, t_old);
     ipm_switch(&c->m, c->step.k / c->model_fps);
-    govern_speed(c);
     c->m.next_T = c->ip.step_time;
     place_next(c);
+    govern_speed(c);
+    ipm_predict_end(&c->m, c->end_com, c->end_vel);
     c->lift_pending = 1;
     c->swivel[st] = 0.0;
     c->lift_ankle[0] = last_dof[ankle_dof(old)];
