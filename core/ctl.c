@@ -487,12 +487,9 @@ static void govern_speed(ctl *c)
     ipm_com_velocity(&c->m, v);
     double vs = v[0] * h[0] + v[2] * h[1], ref = c->orbit.v_switch;
     double lo = 0.7 * ref, hi = 1.3 * ref, want = vs;
-    int flight = fabs(c->m.next[1] - c->m.pivot[1]) > 0.01;
-    if (c->gait != 0 && !flight)
-        return; /* approaching stairs the slower gait's foot placement brakes on purpose */
-    if (flight)
-        want = ref; /* on a flight the footsteps are the treads': the speed must match them */
-    else if (vs > hi)
+    if (c->gait != 0)
+        return; /* near stairs the slower gait's foot placement brakes on purpose */
+    if (vs > hi)
         want = vs - 0.5 * (vs - hi);
     else if (vs < lo)
         want = vs + 0.5 * (lo - vs);
