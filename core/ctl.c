@@ -53,7 +53,7 @@ struct ctl_shared {
     ipm_orbit orbit;
     double start_feat[FEAT_DIM]; /* the first pose after reset: a training frame at a switch */
     int start_stance;
-    gen_step first; /* the step generated from start_feat (full and gpdm-only modes) */
+    gen_work first; /* the step generated from start_feat (full and gpdm-only modes) */
     /* Gaits: the data's walking speed first, then slower ones for stairs (a stair's run per
      * step time), each with its periodic orbit. */
     int ngait;
@@ -80,6 +80,8 @@ struct ctl {
     heading h;
     double desired;
     gen_step step;
+    gen_work next;                             /* the step after this one, being generated */
+    int next_pending;                          /* next has been begun from this step's last pose */
     double blend[FEAT_DIM], blend_v[FEAT_DIM]; /* pose offset and rate at the step start */
     double lock_ankle[2][3], lock_toe[2][3];
     double stance_target[3];          /* this frame's stance ankle target (heel-off included) */
@@ -244,6 +246,19 @@ static void place_next(ctl *c)
     ipm_predict_end(&c->m, c->end_com, c->end_vel);
 }
 
+/* Starts generating the step after the current one (from its last pose, the other foot in
+ * stance); ctl_step advances it a couple of frames per output frame, so that no single frame
+ * pays for a whole rollout. */
+static st_status begin_successor(ctl *c)
+{
+    c->next_pending = 0;
+    st_status st = gen_begin(c->model, c->ws, c->step.feat[c->step.k], 1 - c->step.stance,
+                             c->model_fps, &c->next);
+    if (st == ST_OK)
+        c->next_pending = 1;
+    return st;
+}
+
 static st_status new_step(ctl *c, const double start[FEAT_DIM], int stance)
 {
     if (c->cfg.mode == CTL_MODE_IPM_ONLY) {
@@ -254,7 +269,14 @@ static st_status new_step(ctl *c, const double start[FEAT_DIM], int stance)
         c->step.var = 0.0;
         return ST_OK;
     }
-    return gen_step_make(c->model, c->ws, start, stance, c->model_fps, &c->step);
+    /* The step was begun from this pose during the last one (begin_successor); finish it. */
+    st_status st = c->next_pending
+                       ? gen_advance(c->model, c->ws, &c->next, GEN_MAX_FRAMES)
+                       : gen_step_make(c->model, c->ws, start, stance, c->model_fps, &c->next);
+    if (st != ST_OK)
+        return st;
+    c->step = c->next.s;
+    return begin_successor(c);
 }
 
 static void step_prepare(ctl *c);
@@ -279,9 +301,12 @@ void ctl_reset(ctl *c)
     c->gx = c->gz = 0.0;
     heading_init(&c->h, &c->hp, 0.0);
     int stance = c->model ? c->start_stance : SKEL_LEFT;
-    if (c->model)
-        c->step = c->sh->first;
-    else if (new_step(c, c->start_feat, stance) != ST_OK)
+    c->next_pending = 0;
+    if (c->model) {
+        c->step = c->sh->first.s;
+        if (begin_successor(c) != ST_OK)
+            c->next_pending = 0;
+    } else if (new_step(c, c->start_feat, stance) != ST_OK)
         c->step.k = (int)lround(c->ip.step_time * c->model_fps);
     step_prepare(c);
     double g0 = ground(c, 0.0, 0.0);
@@ -481,14 +506,14 @@ static int ankle_dof(int side)
  * a sagittal speed outside +-30% of the orbit's is pulled half-way back into the band (the
  * effect of a stance-ankle torque the point-mass model lacks). A narrower band fought the
  * foot placement and made the steps alternate long and short. Counted in c->governed. */
-static void govern_speed(ctl *c)
+static int govern_speed(ctl *c)
 {
     double v[3], h[2] = {sin(c->m.frame_yaw), cos(c->m.frame_yaw)};
     ipm_com_velocity(&c->m, v);
     double vs = v[0] * h[0] + v[2] * h[1], ref = c->orbit.v_switch;
     double lo = 0.7 * ref, hi = 1.3 * ref, want = vs;
     if (c->gait != 0)
-        return; /* near stairs the slower gait's foot placement brakes on purpose */
+        return 0; /* near stairs the slower gait's foot placement brakes on purpose */
     if (vs > hi)
         want = vs - 0.5 * (vs - hi);
     else if (vs < lo)
@@ -496,7 +521,9 @@ static void govern_speed(ctl *c)
     if (want != vs && fabs(vs) > 1e-6) {
         c->m.dtheta *= want / vs;
         c->governed++;
+        return 1;
     }
+    return 0;
 }
 
 /* Last line of defence: a pendulum far off its orbit (COM more than 1.5 m from the pivot or
@@ -579,8 +606,8 @@ static st_status do_switch(ctl *c, const double last_dof[SKEL_NDOF])
     ipm_switch(&c->m, c->step.k / c->model_fps);
     c->m.next_T = c->ip.step_time;
     place_next(c);
-    govern_speed(c);
-    ipm_predict_end(&c->m, c->end_com, c->end_vel);
+    if (govern_speed(c))
+        ipm_predict_end(&c->m, c->end_com, c->end_vel);
     c->lift_pending = 1;
     c->swivel[st] = 0.0;
     c->lift_ankle[0] = last_dof[ankle_dof(old)];
@@ -951,6 +978,9 @@ st_status ctl_step(ctl *c, ctl_frame *out)
     double dt = 1.0 / c->cfg.fps;
     memset(out, 0, sizeof *out);
     st_status s = ST_OK;
+    if (c->next_pending && !c->next.done &&
+        (s = gen_advance(c->model, c->ws, &c->next, 2)) != ST_OK)
+        return s;
     if (c->cfg.mode == CTL_MODE_GPDM_ONLY) {
         s = step_gpdm_only(c, dt, out);
     } else {

@@ -46,12 +46,19 @@ int gen_lower_foot(const double f[FEAT_DIM])
     return hl <= hr ? SKEL_LEFT : SKEL_RIGHT;
 }
 
-st_status gen_step_make(const gpdm_model *m, gpdm_ws *ws, const double start[FEAT_DIM], int stance,
-                        double fps, gen_step *out)
+st_status gen_begin(const gpdm_model *m, gpdm_ws *ws, const double start[FEAT_DIM], int stance,
+                    double fps, gen_work *w)
 {
     if (m->q != 4 || m->d != FEAT_DIM)
         return ST_EINVAL;
+    gen_step *out = &w->s;
+    w->fps = fps;
+    w->t = 0;
+    w->rise = 0;
+    w->done = 0;
     out->stance = stance;
+    out->forced = 1;
+    out->k = 0;
     out->seed_frame = gpdm_nearest_frame(m, start);
     st_status st = gpdm_latent_for_pose(m, start, 0, out->x[0], NULL, ws);
     if (st != ST_OK)
@@ -61,41 +68,59 @@ st_status gen_step_make(const gpdm_model *m, gpdm_ws *ws, const double start[FEA
         return st;
     if ((st = gpdm_f(m, out->x[0], out->feat[0], NULL, ws)) != ST_OK)
         return st;
-    double h[GEN_MAX_FRAMES + 1][2], heel[GEN_MAX_FRAMES + 1][2];
-    double hz[GEN_MAX_FRAMES + 1][2][2]; /* ankle x, z relative to the root */
-    heights(out->feat[0], h[0], heel[0], hz[0]);
-    int rise = 0, k = 0;
-    out->forced = 1;
-    for (int t = 1; t <= GEN_MAX_FRAMES; t++) {
-        if ((st = gpdm_g(m, out->x[t - 1], out->x[t], NULL, ws)) != ST_OK)
-            return st;
-        if ((st = gpdm_f(m, out->x[t], out->feat[t], NULL, ws)) != ST_OK)
-            return st;
-        heights(out->feat[t], h[t], heel[t], hz[t]);
-        rise = h[t][stance] > h[t - 1][stance] + GEN_RISE ? rise + 1 : 0;
-        k = t;
-        if (rise >= 3 && t >= GEN_MIN_FRAMES) {
-            out->forced = 0;
-            break;
-        }
-    }
-    out->k = k;
-    /* Landing of the swing foot (a few frames before the other foot's toe-off): the first
-     * frame of the step's later part with its heel down and the foot all but still in the
-     * world (its motion relative to the root cancels the root's). */
-    int sw = 1 - stance, land = k, peak = 0;
+    heights(out->feat[0], w->h[0], w->heel[0], w->hz[0]);
+    return ST_OK;
+}
+
+/* Landing of the swing foot (a few frames before the other foot's toe-off): the first frame of
+ * the step's later part with its heel down and the foot all but still in the world (its
+ * motion relative to the root cancels the root's). */
+static void find_landing(gen_work *w)
+{
+    gen_step *out = &w->s;
+    int k = out->k, sw = 1 - out->stance, land = k, peak = 0;
     for (int t = 1; t <= k; t++)
-        if (heel[t][sw] > heel[peak][sw])
+        if (w->heel[t][sw] > w->heel[peak][sw])
             peak = t; /* landing comes after the swing's highest point */
     for (int t = peak > k / 3 ? peak : k / 3; t < k; t++) {
         const double *f = out->feat[t];
-        double vx = (hz[t + 1][sw][0] - hz[t][sw][0]) * fps + f[FEAT_VEL_LAT];
-        double vz = (hz[t + 1][sw][1] - hz[t][sw][1]) * fps + f[FEAT_VEL_FWD];
-        if (heel[t][sw] <= GEN_LAND && vx * vx + vz * vz <= GEN_LAND_SPEED * GEN_LAND_SPEED) {
+        double vx = (w->hz[t + 1][sw][0] - w->hz[t][sw][0]) * w->fps + f[FEAT_VEL_LAT];
+        double vz = (w->hz[t + 1][sw][1] - w->hz[t][sw][1]) * w->fps + f[FEAT_VEL_FWD];
+        if (w->heel[t][sw] <= GEN_LAND && vx * vx + vz * vz <= GEN_LAND_SPEED * GEN_LAND_SPEED) {
             land = t;
             break;
         }
     }
     out->land = land < 1 ? 1 : land;
+}
+
+st_status gen_advance(const gpdm_model *m, gpdm_ws *ws, gen_work *w, int frames)
+{
+    gen_step *out = &w->s;
+    int stance = out->stance;
+    for (int i = 0; i < frames && !w->done; i++) {
+        int t = ++w->t;
+        st_status st = gpdm_g(m, out->x[t - 1], out->x[t], NULL, ws);
+        if (st == ST_OK)
+            st = gpdm_f(m, out->x[t], out->feat[t], NULL, ws);
+        if (st != ST_OK)
+            return st;
+        heights(out->feat[t], w->h[t], w->heel[t], w->hz[t]);
+        w->rise = w->h[t][stance] > w->h[t - 1][stance] + GEN_RISE ? w->rise + 1 : 0;
+        out->k = t;
+        if (w->rise >= 3 && t >= GEN_MIN_FRAMES)
+            out->forced = 0;
+        if (!out->forced || t == GEN_MAX_FRAMES) {
+            w->done = 1;
+            find_landing(w);
+        }
+    }
     return ST_OK;
+}
+
+st_status gen_step_make(const gpdm_model *m, gpdm_ws *ws, const double start[FEAT_DIM], int stance,
+                        double fps, gen_work *w)
+{
+    st_status st = gen_begin(m, ws, start, stance, fps, w);
+    return st == ST_OK ? gen_advance(m, ws, w, GEN_MAX_FRAMES) : st;
 }

@@ -42,10 +42,27 @@ typedef struct gen_step {
  * toe rises at toe-off, after it, so that at the switch the new stance foot is down. */
 void gen_foot_heights(const double f[FEAT_DIM], double *hl, double *hr);
 
-/* Generates the step that starts from pose `start` (features) with `stance` as the stance
- * foot; fps is the model's frame rate. q must be 4. ST_OK, or the GP's error. */
+/* A step being generated, a few frames at a time (so that the next step is made during the
+ * current one instead of all at the switch). */
+typedef struct gen_work {
+    gen_step s;
+    int t, rise, done;
+    double fps;
+    double h[GEN_MAX_FRAMES + 1][2];     /* toe heights */
+    double heel[GEN_MAX_FRAMES + 1][2];  /* heel heights */
+    double hz[GEN_MAX_FRAMES + 1][2][2]; /* ankle x, z relative to the root */
+} gen_work;
+
+/* Starts the step that begins at pose `start` (features) with `stance` as the stance foot;
+ * fps is the model's frame rate. q must be 4. ST_OK, or the GP's error. */
+st_status gen_begin(const gpdm_model *m, gpdm_ws *ws, const double start[FEAT_DIM], int stance,
+                    double fps, gen_work *w);
+/* Rolls out up to `frames` more frames; w->done once the switch (or GEN_MAX_FRAMES) is
+ * reached, and then w->s is complete. */
+st_status gen_advance(const gpdm_model *m, gpdm_ws *ws, gen_work *w, int frames);
+/* Both at once. */
 st_status gen_step_make(const gpdm_model *m, gpdm_ws *ws, const double start[FEAT_DIM], int stance,
-                        double fps, gen_step *out);
+                        double fps, gen_work *w);
 
 /* The stance foot of a pose: the lower ankle. */
 int gen_lower_foot(const double f[FEAT_DIM]);

@@ -422,6 +422,9 @@ int ipm_frames_to_vertical(const ipm *m, const heading *turn, double dt, int max
 static void predict(const ipm *m, ipm *k)
 {
     *k = *m;
+    /* Plans need far less than the simulation's accuracy (RK4 error ~ (h/0.3 s)^4): twice the
+     * sub-step halves the cost of every plan. */
+    k->p.substep = 2.0 * m->p.substep;
     for (int guard = 0; guard < 8 && k->t < k->T; guard++) {
         ipm_events ev;
         ipm_advance(k, k->T - k->t + 1.0, &ev);
@@ -512,8 +515,12 @@ void ipm_set_next(ipm *m, const double next[3])
     m->next[0] = next[0];
     m->next[1] = next[1];
     m->next[2] = next[2];
+    double y_end = m->y_end;
     set_front_profile(m, next[1] - m->pivot[1]);
-    solve_th_end(m);
+    /* The switch angle depends on the height profile, not on where the footstep is: re-solve
+     * it only when the height change (so the profile) changed. */
+    if (m->y_end != y_end)
+        solve_th_end(m);
 }
 
 void ipm_switch(ipm *m, double T)
