@@ -39,6 +39,7 @@ static const double ctl_corr_tau = 0.06;   /* s: filter of the swing-foot correc
 static const double ctl_clearance = 0.035; /* m: swing sole above terrain changes */
 static const double ctl_leg_buffer = 0.005;
 static const double ctl_drop_soft = 0.015;   /* m: rounding of the root's reach limit */
+static const double ctl_drop_release = 0.12; /* s: how the root comes back up */
 static const double ctl_max_rise = 0.21;     /* m: most a footstep climbs or drops (one stair) */
 static const double ctl_reach_margin = 0.02; /* m: planted legs stay this much short of straight */
 static const double ctl_heel_off = 0.03; /* m: data heel lift over which the stance foot rolls */
@@ -90,6 +91,7 @@ struct ctl {
     double lift[3];                   /* swing ankle offset at lift-off, decaying */
     double lift_lock[3], lift_toe[3]; /* where the lifting foot stood */
     double swivel[2];                 /* knee swivel of each planted leg (plant_foot) */
+    double drop;                      /* the root's current lowering (lower_root_to_reach) */
     double plant_pole[2][3];          /* the knee direction plant_foot last used */
     double lift_ankle[2];             /* stance-end ankle angles of the lifting foot */
     int lift_pending;
@@ -290,6 +292,7 @@ void ctl_reset(ctl *c)
     c->lift_pending = 0;
     c->landed = 0;
     c->swivel[0] = c->swivel[1] = 0.0;
+    c->drop = 0.0;
     memset(c->plant_pole, 0, sizeof c->plant_pole);
     memset(c->lift_lock, 0, sizeof c->lift_lock);
     memset(c->lift_toe, 0, sizeof c->lift_toe);
@@ -746,7 +749,7 @@ static double soft_pos(double x, double w)
  * height (double support at the end of a long step, a lower tread), the root goes down just
  * enough for the leg to reach it, minus the IK buffer. Feet checked: the stance foot, and the
  * swing foot once it has landed. */
-static void lower_root_to_reach(const ctl *c, double dof[SKEL_NDOF], int stance)
+static void lower_root_to_reach(ctl *c, double dof[SKEL_NDOF], int stance, double dt)
 {
     skel_pose p;
     skel_fk_chain(dof, SKEL_J_FEMUR_L, &p);
@@ -773,7 +776,16 @@ static void lower_root_to_reach(const ctl *c, double dof[SKEL_NDOF], int stance)
         double ymax = a[1] + sqrt(reach * reach - dh2);
         drop = fmax(drop, w * soft_pos(hip[1] - ymax, ctl_drop_soft));
     }
-    dof[SKEL_ROOT_Y] -= drop;
+    /* Down at once, up gently: when a constraint goes away (the rear foot lifts off) the
+     * root rises back over ctl_drop_release rather than in one frame, which would snap the
+     * lifting leg straight. dt = 0 (the switch instant) keeps the last value. */
+    if (dt > 0.0) {
+        double held = c->drop * exp(-dt / ctl_drop_release);
+        c->drop = fmax(drop, held);
+    } else {
+        c->drop = fmax(drop, c->drop);
+    }
+    dof[SKEL_ROOT_Y] -= c->drop;
 }
 
 /* Composes the constrained pose of the current frame into out->dof. */
@@ -806,7 +818,7 @@ static void synthesize(ctl *c, double dt, ctl_frame *out)
             st_target[k] += w * (c->lock_toe[stance][k] + an[k] - tn[k] - st_target[k]);
     }
     memcpy(c->stance_target, st_target, sizeof st_target);
-    lower_root_to_reach(c, dof, stance);
+    lower_root_to_reach(c, dof, stance, dt);
     /* The knee points along the locked foot: when the root turns over a planted foot, the leg
      * twists at the hip with it instead of asking the ankle for more twist than it has. */
     plant_foot(c, dof, stance, st_target);
