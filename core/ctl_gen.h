@@ -42,8 +42,8 @@ typedef struct gen_step {
  * toe rises at toe-off, after it, so that at the switch the new stance foot is down. */
 void gen_foot_heights(const double f[FEAT_DIM], double *hl, double *hr);
 
-/* A step being generated, a few frames at a time (so that the next step is made during the
- * current one instead of all at the switch). */
+/* A step being generated a few frames per call, so that the next step is made during the
+ * current one instead of all at the switch. */
 typedef struct gen_work {
     gen_step s;
     int t, rise, done;
