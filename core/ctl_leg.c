@@ -174,12 +174,8 @@ double leg_point_foot(double dof[SKEL_NDOF], int side, const double toe_target[3
 
 void leg_foot(const double dof[SKEL_NDOF], int side, double ankle[3], double toe[3])
 {
-    skel_pose p;
-    skel_fk_chain(dof, leg_of(side).toes, &p);
-    skel_foot f;
-    skel_foot_points(&p, side, &f);
-    memcpy(ankle, f.ankle, sizeof f.ankle);
-    memcpy(toe, f.toe, sizeof f.toe);
+    double heel[3];
+    leg_points(dof, side, ankle, heel, toe);
 }
 
 void leg_points(const double dof[SKEL_NDOF], int side, double ankle[3], double heel[3],

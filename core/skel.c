@@ -254,24 +254,29 @@ void skel_local_rotation(int j, const double dof[SKEL_NDOF], double R[9])
     rot3_from_euler(jd->order, ang, R);
 }
 
+/* World transform of joint j from its parent's (already in out). */
+static void fk_joint(int j, const double dof[SKEL_NDOF], skel_pose *out)
+{
+    const skel_joint_desc *jd = &joints[j];
+    double L[9];
+    skel_local_rotation(j, dof, L);
+    if (jd->parent < 0) {
+        for (int k = 0; k < 3; k++)
+            out->pos[j][k] = dof[SKEL_ROOT_X + k] + jd->offset[k];
+        memcpy(out->rot[j], L, sizeof L);
+        return;
+    }
+    double o[3];
+    rot3_apply(out->rot[jd->parent], jd->offset, o);
+    for (int k = 0; k < 3; k++)
+        out->pos[j][k] = out->pos[jd->parent][k] + o[k];
+    rot3_mul(out->rot[jd->parent], L, out->rot[j]);
+}
+
 void skel_fk(const double dof[SKEL_NDOF], skel_pose *out)
 {
-    for (int j = 0; j < SKEL_NJOINTS; j++) {
-        const skel_joint_desc *jd = &joints[j];
-        double L[9];
-        skel_local_rotation(j, dof, L);
-        if (jd->parent < 0) {
-            for (int k = 0; k < 3; k++)
-                out->pos[j][k] = dof[SKEL_ROOT_X + k] + jd->offset[k];
-            memcpy(out->rot[j], L, sizeof L);
-            continue;
-        }
-        double o[3];
-        rot3_apply(out->rot[jd->parent], jd->offset, o);
-        for (int k = 0; k < 3; k++)
-            out->pos[j][k] = out->pos[jd->parent][k] + o[k];
-        rot3_mul(out->rot[jd->parent], L, out->rot[j]);
-    }
+    for (int j = 0; j < SKEL_NJOINTS; j++)
+        fk_joint(j, dof, out);
 }
 
 void skel_fk_chain(const double dof[SKEL_NDOF], int j, skel_pose *out)
@@ -279,23 +284,8 @@ void skel_fk_chain(const double dof[SKEL_NDOF], int j, skel_pose *out)
     int chain[SKEL_NJOINTS], n = 0;
     for (int k = j; k >= 0 && n < SKEL_NJOINTS; k = joints[k].parent)
         chain[n++] = k;
-    while (n-- > 0) {
-        int c = chain[n];
-        const skel_joint_desc *jd = &joints[c];
-        double L[9];
-        skel_local_rotation(c, dof, L);
-        if (jd->parent < 0) {
-            for (int k = 0; k < 3; k++)
-                out->pos[c][k] = dof[SKEL_ROOT_X + k] + jd->offset[k];
-            memcpy(out->rot[c], L, sizeof L);
-            continue;
-        }
-        double o[3];
-        rot3_apply(out->rot[jd->parent], jd->offset, o);
-        for (int k = 0; k < 3; k++)
-            out->pos[c][k] = out->pos[jd->parent][k] + o[k];
-        rot3_mul(out->rot[jd->parent], L, out->rot[c]);
-    }
+    while (n-- > 0)
+        fk_joint(chain[n], dof, out);
 }
 
 void skel_end_site(const skel_pose *pose, int j, double out[3])
