@@ -1,0 +1,91 @@
+/* test_ctl_foot.c - footsteps on terrain: the floor leaves a footstep alone, a staircase
+ * gets one tread per step with the whole sole on it, a level too high is not stepped past,
+ * tread lengths ahead are found, and the swept height sees a nosing ahead of the toe. */
+#include <math.h>
+
+#include "ctl_foot.h"
+#include "terrain.h"
+#include "test.h"
+
+static void stairs(terrain *t, double z, double rise, double run, int count)
+{
+    terrain_init_flat(t);
+    terrain_feature f = {0};
+    f.kind = TERRAIN_STAIRS;
+    f.u.stairs = (terrain_stairs){.x = 0.0, .z = z, .heading = 0.0, .rise = rise, .run = run,
+                                  .width = 2.0, .count = count, .down = 0, .landing = 2.0};
+    st_error err;
+    CHECK_EQ_INT(terrain_add(t, &f, &err), ST_OK);
+}
+
+/* Every sole sample of a foot at ankle point n (walking +Z) stands at height h. */
+static int sole_level(const terrain *t, const double n[3], double h)
+{
+    for (double s = -FOOT_HEEL_BACK; s <= FOOT_TOE_AHEAD + 1e-9; s += 0.01)
+        if (fabs(terrain_height(t, n[0], n[2] + s) - h) > 1e-9)
+            return 0;
+    return 1;
+}
+
+static void test_flat_unchanged(void)
+{
+    double pivot[3] = {0.1, 0.0, 1.0}, n[3] = {-0.05, 7.0, 1.62};
+    foot_place(NULL, pivot, 0.0, 0.21, n);
+    CHECK_NEAR(n[0], -0.05, 1e-12);
+    CHECK_NEAR(n[2], 1.62, 1e-12);
+    CHECK_NEAR(n[1], 0.0, 1e-12);
+}
+
+static void test_one_tread_per_step(void)
+{
+    terrain t;
+    stairs(&t, 2.0, 0.16, 0.29, 6);
+    /* Pivot on the floor just before the flight; the plan (0.62 m) would skip a tread. */
+    double pivot[3] = {0.0, 0.0, 1.75}, n[3] = {0.0, 0.0, 2.37};
+    foot_place(&t, pivot, 0.0, 0.21, n);
+    CHECK_NEAR(n[1], 0.16, 1e-9);
+    CHECK(sole_level(&t, n, 0.16));
+    /* From the first tread, the next plan lands one tread up, not two. */
+    double p2[3] = {n[0], n[1], n[2]}, n2[3] = {0.0, 0.0, n[2] + 0.62};
+    foot_place(&t, p2, 0.0, 0.21, n2);
+    CHECK_NEAR(n2[1], 0.32, 1e-9);
+    CHECK(sole_level(&t, n2, 0.32));
+}
+
+static void test_no_step_past_a_wall(void)
+{
+    terrain t;
+    terrain_init_flat(&t);
+    terrain_feature f = {0};
+    f.kind = TERRAIN_BOX;
+    f.u.box = (terrain_box){.x = 0.0, .z = 2.5, .heading = 0.0, .sx = 2.0, .sz = 1.0, .height = 0.5};
+    st_error err;
+    CHECK_EQ_INT(terrain_add(&t, &f, &err), ST_OK);
+    double pivot[3] = {0.0, 0.0, 1.5}, n[3] = {0.0, 0.0, 2.2};
+    foot_place(&t, pivot, 0.0, 0.21, n);
+    CHECK_NEAR(n[1], 0.0, 1e-12);
+    CHECK(n[2] + FOOT_TOE_AHEAD <= 2.0 + 1e-9); /* the sole stays in front of the box */
+}
+
+static void test_shortest_run_and_swept(void)
+{
+    terrain t;
+    stairs(&t, 1.0, 0.17, 0.28, 6);
+    double p[3] = {0.0, 0.0, 0.0};
+    CHECK_NEAR(foot_shortest_run(&t, p, 0.0, 2.5), 0.28, 0.011);
+    CHECK_NEAR(foot_shortest_run(NULL, p, 0.0, 2.5), 0.0, 1e-12);
+    /* A foot whose toe is 5 cm short of the first riser already sees the tread's height. */
+    double q[3] = {0.0, 0.0, 1.0 - FOOT_TOE_AHEAD - 0.05};
+    CHECK_NEAR(foot_swept_height(&t, q, 0.0), 0.17, 1e-9);
+    double far[3] = {0.0, 0.0, 0.2};
+    CHECK_NEAR(foot_swept_height(&t, far, 0.0), 0.0, 1e-12);
+}
+
+int main(void)
+{
+    RUN(test_flat_unchanged);
+    RUN(test_one_tread_per_step);
+    RUN(test_no_step_past_a_wall);
+    RUN(test_shortest_run_and_swept);
+    return test_summary();
+}
