@@ -40,6 +40,7 @@ static const double ctl_clearance = 0.035; /* m: swing sole above terrain change
 static const double ctl_leg_buffer = 0.005;
 static const double ctl_drop_soft = 0.015;   /* m: rounding of the root's reach limit */
 static const double ctl_drop_release = 0.12; /* s: how the root comes back up */
+static const double ctl_lift_blend = 0.1;    /* s: a lifting leg's angles join the swing */
 static const double ctl_max_rise = 0.21;     /* m: most a footstep climbs or drops (one stair) */
 static const double ctl_reach_margin = 0.02; /* m: planted legs stay this much short of straight */
 static const double ctl_heel_off = 0.03; /* m: data heel lift over which the stance foot rolls */
@@ -94,6 +95,8 @@ struct ctl {
     double drop;                      /* the root's current lowering (lower_root_to_reach) */
     double plant_pole[2][3];          /* the knee direction plant_foot last used */
     double lift_ankle[2];             /* stance-end ankle angles of the lifting foot */
+    double lift_leg[LEG_NDOF];        /* and all its leg angles */
+    int lift_leg_valid;               /* 0 in the first step: its swing foot never stood */
     int lift_pending;
     double corr[3]; /* filtered swing-foot correction toward the planned footstep */
     int landed;
@@ -292,6 +295,7 @@ void ctl_reset(ctl *c)
     c->lift_pending = 0;
     c->landed = 0;
     c->swivel[0] = c->swivel[1] = 0.0;
+    c->lift_leg_valid = 0;
     c->drop = 0.0;
     memset(c->plant_pole, 0, sizeof c->plant_pole);
     memset(c->lift_lock, 0, sizeof c->lift_lock);
@@ -615,6 +619,8 @@ static st_status do_switch(ctl *c, const double last_dof[SKEL_NDOF])
     c->swivel[st] = 0.0;
     c->lift_ankle[0] = last_dof[ankle_dof(old)];
     c->lift_ankle[1] = last_dof[ankle_dof(old) + 1];
+    leg_dofs_get(last_dof, old, c->lift_leg);
+    c->lift_leg_valid = 1;
     leg_foot(last_dof, old, a, t);
     memcpy(c->swing_start, (double[3]){a[0], c->lock_ankle[old][1] - skel_ankle_height(), a[2]},
            sizeof c->swing_start);
@@ -907,6 +913,17 @@ static void synthesize(ctl *c, double dt, ctl_frame *out)
                 dof[ankle_dof(sw) + k] += wl * (c->lift_ankle[k] - dof[ankle_dof(sw) + k]);
         }
         out->contact[sw] = 0;
+    }
+    /* Lift-off in joint space: the leg's angles leave the planted ones from rest (C1) and
+     * reach the swing solution after ctl_lift_blend; blending positions instead snapped the
+     * knee in the first swing frame. */
+    if (!c->landed && c->lift_leg_valid && c->cfg.mode != CTL_MODE_IPM_ONLY &&
+        c->m.t < ctl_lift_blend) {
+        double now[LEG_NDOF], r = smooth01(c->m.t / ctl_lift_blend);
+        leg_dofs_get(dof, sw, now);
+        for (int k = 0; k < LEG_NDOF; k++)
+            now[k] = c->lift_leg[k] + r * (now[k] - c->lift_leg[k]);
+        leg_dofs_set(dof, sw, now);
     }
     /* The swing sole never goes into the ground: a heel-strike or toe-off pose held near the
      * floor can put a sole point below it; lift the ankle by that much. */

@@ -209,3 +209,19 @@ void leg_knee_dir(const double dof[SKEL_NDOF], int side, double out[3])
     for (int i = 0; i < 3; i++)
         out[i] = k[i] - d * u[i];
 }
+
+void leg_dofs_get(const double dof[SKEL_NDOF], int side, double out[LEG_NDOF])
+{
+    leg_idx l = leg_of(side);
+    int at[LEG_NDOF] = {l.hip, l.hip + 1, l.hip + 2, l.knee, l.ankle, l.ankle + 1};
+    for (int k = 0; k < LEG_NDOF; k++)
+        out[k] = dof[at[k]];
+}
+
+void leg_dofs_set(double dof[SKEL_NDOF], int side, const double in[LEG_NDOF])
+{
+    leg_idx l = leg_of(side);
+    int at[LEG_NDOF] = {l.hip, l.hip + 1, l.hip + 2, l.knee, l.ankle, l.ankle + 1};
+    for (int k = 0; k < LEG_NDOF; k++)
+        dof[at[k]] = in[k];
+}

@@ -22,6 +22,11 @@ double leg_reach(double dof[SKEL_NDOF], int side, const double target[3], const 
  * two-unknown Gauss-Newton on forward kinematics of the foot. Returns the toe error (m). */
 double leg_point_foot(double dof[SKEL_NDOF], int side, const double toe_target[3]);
 
+/* The leg's own DOFs (hip flex, twist, abduction, knee, ankle flex, twist), in that order. */
+enum { LEG_NDOF = 6 };
+void leg_dofs_get(const double dof[SKEL_NDOF], int side, double out[LEG_NDOF]);
+void leg_dofs_set(double dof[SKEL_NDOF], int side, const double in[LEG_NDOF]);
+
 /* Where the knee of `side` points in the pose: its offset from the hip-ankle line (world,
  * not normalised; zero for a straight leg). */
 void leg_knee_dir(const double dof[SKEL_NDOF], int side, double out[3]);

@@ -12,8 +12,15 @@ static void stairs(terrain *t, double z, double rise, double run, int count)
     terrain_init_flat(t);
     terrain_feature f = {0};
     f.kind = TERRAIN_STAIRS;
-    f.u.stairs = (terrain_stairs){.x = 0.0, .z = z, .heading = 0.0, .rise = rise, .run = run,
-                                  .width = 2.0, .count = count, .down = 0, .landing = 2.0};
+    f.u.stairs = (terrain_stairs){.x = 0.0,
+                                  .z = z,
+                                  .heading = 0.0,
+                                  .rise = rise,
+                                  .run = run,
+                                  .width = 2.0,
+                                  .count = count,
+                                  .down = 0,
+                                  .landing = 2.0};
     st_error err;
     CHECK_EQ_INT(terrain_add(t, &f, &err), ST_OK);
 }
@@ -58,7 +65,8 @@ static void test_no_step_past_a_wall(void)
     terrain_init_flat(&t);
     terrain_feature f = {0};
     f.kind = TERRAIN_BOX;
-    f.u.box = (terrain_box){.x = 0.0, .z = 2.5, .heading = 0.0, .sx = 2.0, .sz = 1.0, .height = 0.5};
+    f.u.box =
+        (terrain_box){.x = 0.0, .z = 2.5, .heading = 0.0, .sx = 2.0, .sz = 1.0, .height = 0.5};
     st_error err;
     CHECK_EQ_INT(terrain_add(&t, &f, &err), ST_OK);
     double pivot[3] = {0.0, 0.0, 1.5}, n[3] = {0.0, 0.0, 2.2};
