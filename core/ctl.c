@@ -35,7 +35,7 @@
 
 static const double ctl_blend_tau = 0.08;  /* s: decay of pose offsets hidden at switches */
 static const double ctl_lift_tau = 0.15;   /* s: decay of the lifting foot's offset */
-static const double ctl_corr_tau = 0.06;   /* s: filter of the swing-foot correction */
+static const double ctl_corr_tau = 0.12;   /* s: filter of the swing-foot correction */
 static const double ctl_clearance = 0.035; /* m: swing sole above terrain changes */
 static const double ctl_leg_buffer = 0.005;
 static const double ctl_drop_soft = 0.015;   /* m: rounding of the root's reach limit */

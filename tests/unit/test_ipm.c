@@ -223,7 +223,7 @@ static void test_direction_change_at_vertical(void)
     ipm_params_default(&p);
     make(&m, &p, p.step_time);
     ipm_set_pending_dir(&m, PI / 2.0);
-    ipm_events ev;
+    ipm_events ev = {0};
     double dt = 1.0 / 36.0;
     int seen = 0;
     for (int f = 0; f < 40 && !seen; f++) {
