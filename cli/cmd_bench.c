@@ -218,8 +218,10 @@ static int bench_train(int argc, char **argv)
     const char *tmpdir = getenv("TMPDIR");
     char refpath[1024];
     if (snprintf(refpath, sizeof refpath, "%s/stride-bench-gpdm-XXXXXX",
-                 tmpdir && tmpdir[0] ? tmpdir : "/tmp") >= (int)sizeof refpath)
+                 tmpdir && tmpdir[0] ? tmpdir : "/tmp") >= (int)sizeof refpath) {
+        fprintf(stderr, "stride bench train: $TMPDIR is too long for a file name; using /tmp\n");
         snprintf(refpath, sizeof refpath, "/tmp/stride-bench-gpdm-XXXXXX");
+    }
     int reffd = -1;
     double t0 = stopwatch_now();
     if (train_data_load(files, nfiles, &ts, why, sizeof why) != 0) {

@@ -43,7 +43,6 @@ static const double ctl_drop_release = 0.12; /* s: how the root comes back up */
 static const double ctl_lift_blend = 0.1;    /* s: a lifting leg's angles join the swing */
 static const double ctl_max_rise = 0.21;     /* m: most a footstep climbs or drops (one stair) */
 static const double ctl_reach_margin = 0.02; /* m: planted legs stay this much short of straight */
-static const double ctl_heel_off = 0.03; /* m: data heel lift over which the stance foot rolls */
 
 enum { CTL_NGAIT = 4 };
 
@@ -70,12 +69,8 @@ struct ctl {
     const gpdm_model *model;
     const terrain *terr;
     gpdm_ws *ws;
-    double model_fps;
-    ipm_params ip;
-    ipm_orbit orbit;
+    ipm_orbit orbit; /* the current gait's (sh->gait_orbit) */
     heading_params hp;
-    double start_feat[FEAT_DIM];
-    int start_stance;
 
     /* state */
     ipm m;
@@ -86,17 +81,15 @@ struct ctl {
     int next_pending;                          /* next has been begun from this step's last pose */
     double blend[FEAT_DIM], blend_v[FEAT_DIM]; /* pose offset and rate at the step start */
     double lock_ankle[2][3], lock_toe[2][3];
-    double stance_target[3];          /* this frame's stance ankle target (heel-off included) */
-    double end_com[3], end_vel[3];    /* predicted COM state at the end of the step */
-    double land_off[3];               /* see step_prepare */
-    double lift[3];                   /* swing ankle offset at lift-off, decaying */
-    double lift_lock[3], lift_toe[3]; /* where the lifting foot stood */
-    double swivel[2];                 /* knee swivel of each planted leg (plant_foot) */
-    double drop;                      /* the root's current lowering (lower_root_to_reach) */
-    double plant_pole[2][3];          /* the knee direction plant_foot last used */
-    double lift_ankle[2];             /* stance-end ankle angles of the lifting foot */
-    double lift_leg[LEG_NDOF];        /* and all its leg angles */
-    int lift_leg_valid;               /* 0 in the first step: its swing foot never stood */
+    double end_com[3], end_vel[3]; /* predicted COM state at the end of the step */
+    double land_off[3];            /* see step_prepare */
+    double lift[3];                /* swing ankle offset at lift-off, decaying */
+    double swivel[2];              /* knee swivel of each planted leg (plant_foot) */
+    double drop;                   /* the root's current lowering (lower_root_to_reach) */
+    double plant_pole[2][3];       /* the knee direction plant_foot last used */
+    double lift_ankle[2];          /* stance-end ankle angles of the lifting foot */
+    double lift_leg[LEG_NDOF];     /* and all its leg angles */
+    int lift_leg_valid;            /* 0 in the first step: its swing foot never stood */
     int lift_pending;
     double corr[3]; /* filtered swing-foot correction toward the planned footstep */
     int landed;
@@ -117,7 +110,6 @@ void ctl_config_default(ctl_config *cfg)
     cfg->fps = 36.0;
     cfg->mode = CTL_MODE_FULL;
     cfg->seed = 0;
-    cfg->heel_off = 0;
     cfg->shared = NULL;
 }
 
@@ -152,9 +144,9 @@ static double model_fps_of(const gpdm_model *m)
 
 /* The training pose to start from: the frame just after the second support switch of the
  * first clip (by the paper's rule), so that the first step is a whole one. */
-static void pick_start(ctl_shared *c)
+static void pick_start(ctl_shared *sh)
 {
-    const gpdm_model *m = c->model;
+    const gpdm_model *m = sh->model;
     size_t n = m->n, end = m->nseg > 1 ? m->starts[1] : n;
     int stance = -1, rise = 0, switches = 0;
     double prev = 0.0;
@@ -183,8 +175,8 @@ static void pick_start(ctl_shared *c)
         }
     }
     for (size_t d = 0; d < FEAT_DIM; d++)
-        c->start_feat[d] = m->y[pick + d * n] + m->y_mean[d];
-    c->start_stance = stance;
+        sh->start_feat[d] = m->y[pick + d * n] + m->y_mean[d];
+    sh->start_stance = stance;
 }
 
 static double ground(const ctl *c, double x, double z)
@@ -222,7 +214,7 @@ static void select_gait(ctl *c)
     double run = foot_shortest_run(c->terr, com, c->m.dir, 2.5), want = c->sh->gait_speed[0];
     int g = 0;
     if (run > 0.0) {
-        want = run / c->ip.step_time;
+        want = run / c->sh->ip.step_time;
         g = c->sh->ngait - 1;
         for (int i = 0; i < c->sh->ngait; i++) {
             if (c->sh->gait_speed[i] <= want) {
@@ -258,7 +250,7 @@ static st_status begin_successor(ctl *c)
 {
     c->next_pending = 0;
     st_status st = gen_begin(c->model, c->ws, c->step.feat[c->step.k], 1 - c->step.stance,
-                             c->model_fps, &c->next);
+                             c->sh->model_fps, &c->next);
     if (st == ST_OK)
         c->next_pending = 1;
     return st;
@@ -267,7 +259,7 @@ static st_status begin_successor(ctl *c)
 static st_status new_step(ctl *c, const double start[FEAT_DIM], int stance)
 {
     if (c->cfg.mode == CTL_MODE_IPM_ONLY) {
-        c->step.k = (int)lround(c->ip.step_time * c->model_fps);
+        c->step.k = (int)lround(c->sh->ip.step_time * c->sh->model_fps);
         c->step.land = c->step.k;
         c->step.stance = stance;
         c->step.forced = 0;
@@ -277,7 +269,7 @@ static st_status new_step(ctl *c, const double start[FEAT_DIM], int stance)
     /* The step was begun from this pose during the last one (begin_successor); finish it. */
     st_status st = c->next_pending
                        ? gen_advance(c->model, c->ws, &c->next, GEN_MAX_FRAMES)
-                       : gen_step_make(c->model, c->ws, start, stance, c->model_fps, &c->next);
+                       : gen_step_make(c->model, c->ws, start, stance, c->sh->model_fps, &c->next);
     if (st != ST_OK)
         return st;
     c->step = c->next.s;
@@ -298,8 +290,6 @@ void ctl_reset(ctl *c)
     c->lift_leg_valid = 0;
     c->drop = 0.0;
     memset(c->plant_pole, 0, sizeof c->plant_pole);
-    memset(c->lift_lock, 0, sizeof c->lift_lock);
-    memset(c->lift_toe, 0, sizeof c->lift_toe);
     c->gait = 0;
     c->orbit = c->sh->orbit;
     c->frames = 0;
@@ -307,26 +297,26 @@ void ctl_reset(ctl *c)
     c->desired = 0.0;
     c->gx = c->gz = 0.0;
     heading_init(&c->h, &c->hp, 0.0);
-    int stance = c->model ? c->start_stance : SKEL_LEFT;
+    int stance = c->model ? c->sh->start_stance : SKEL_LEFT;
     c->next_pending = 0;
     if (c->model) {
         c->step = c->sh->first.s;
         if (begin_successor(c) != ST_OK)
             c->next_pending = 0;
-    } else if (new_step(c, c->start_feat, stance) != ST_OK)
-        c->step.k = (int)lround(c->ip.step_time * c->model_fps);
+    } else if (new_step(c, c->sh->start_feat, stance) != ST_OK)
+        c->step.k = (int)lround(c->sh->ip.step_time * c->sh->model_fps);
     step_prepare(c);
     double g0 = ground(c, 0.0, 0.0);
-    ipm_init(&c->m, &c->ip, &c->orbit, 0.0, 0.0, g0, 0.0, stance, c->step.k / c->model_fps);
+    ipm_init(&c->m, &c->sh->ip, &c->orbit, 0.0, 0.0, g0, 0.0, stance, c->step.k / c->sh->model_fps);
     c->m.pending_dir = 0.0;
-    c->m.next_T = c->ip.step_time;
+    c->m.next_T = c->sh->ip.step_time;
     place_next(c);
     /* The stance foot stands on the pivot; the swing foot starts where the pose has it. */
     flat_foot_at(c->m.pivot, 0.0, c->lock_ankle[stance], c->lock_toe[stance]);
     double dof[SKEL_NDOF], a[3], t[3];
     double com[3];
     ipm_com(&c->m, com);
-    feat_frame_to_dof(c->start_feat, com[0], com[2], 0.0, dof);
+    feat_frame_to_dof(c->sh->start_feat, com[0], com[2], 0.0, dof);
     dof[SKEL_ROOT_Y] = com[1];
     leg_foot(dof, 1 - stance, a, t);
     double p[3] = {a[0], ground(c, a[0], a[2]), a[2]};
@@ -423,11 +413,7 @@ st_status ctl_create(const gpdm_model *model, const terrain *terr, const ctl_con
     c->own = own;
     c->model = sh->model;
     c->terr = terr;
-    c->model_fps = sh->model_fps;
-    c->ip = sh->ip;
     c->orbit = sh->orbit;
-    memcpy(c->start_feat, sh->start_feat, sizeof c->start_feat);
-    c->start_stance = sh->start_stance;
     if (c->model && gpdm_ws_create(c->model, &c->ws) != ST_OK) {
         ctl_shared_free(own);
         free(c);
@@ -545,7 +531,7 @@ static void recover_if_lost(ctl *c)
     double dx = com[0] - c->m.pivot[0], dz = com[2] - c->m.pivot[2];
     double sp = hypot(v[0], v[2]);
     int finite = isfinite(com[0]) && isfinite(com[1]) && isfinite(com[2]) && isfinite(sp);
-    if (finite && hypot(dx, dz) < 1.5 && sp < 2.5 * c->ip.speed)
+    if (finite && hypot(dx, dz) < 1.5 && sp < 2.5 * c->sh->ip.speed)
         return;
     c->recoveries++;
     if (!finite) {
@@ -557,12 +543,12 @@ static void recover_if_lost(ctl *c)
     double t_total = c->m.time;
     c->gait = 0;
     c->orbit = c->sh->orbit;
-    ipm_init(&c->m, &c->ip, &c->orbit, com[0], com[2], ground(c, com[0], com[2]), c->h.yaw, stance,
-             c->step.k / c->model_fps);
+    ipm_init(&c->m, &c->sh->ip, &c->orbit, com[0], com[2], ground(c, com[0], com[2]), c->h.yaw,
+             stance, c->step.k / c->sh->model_fps);
     c->m.steps = steps;
     c->m.time = t_total;
     c->m.dir = c->m.pending_dir = c->h.yaw;
-    c->m.next_T = c->ip.step_time;
+    c->m.next_T = c->sh->ip.step_time;
     place_next(c);
     flat_foot_at(c->m.pivot, c->h.yaw, c->lock_ankle[stance], c->lock_toe[stance]);
     c->landed = 0;
@@ -575,7 +561,7 @@ static void end_of_step(const ctl *c, double end[FEAT_DIM], double endv[FEAT_DIM
     int k = c->step.k;
     for (int d = 0; d < FEAT_DIM; d++) {
         end[d] = c->step.feat[k][d];
-        endv[d] = (c->step.feat[k][d] - c->step.feat[k - 1][d]) * c->model_fps;
+        endv[d] = (c->step.feat[k][d] - c->step.feat[k - 1][d]) * c->sh->model_fps;
     }
 }
 
@@ -587,7 +573,7 @@ static void carry_blend(ctl *c, const double end[FEAT_DIM], const double endv[FE
 {
     for (int d = 0; d < FEAT_DIM; d++) {
         double df, f = inert(c->blend[d], c->blend_v[d], t_old, ctl_blend_tau, &df);
-        double v0 = (c->step.feat[1][d] - c->step.feat[0][d]) * c->model_fps;
+        double v0 = (c->step.feat[1][d] - c->step.feat[0][d]) * c->sh->model_fps;
         c->blend[d] = end[d] + f - c->step.feat[0][d];
         c->blend_v[d] = endv[d] + df - v0;
     }
@@ -610,8 +596,8 @@ static st_status do_switch(ctl *c, const double last_dof[SKEL_NDOF])
     step_prepare(c);
     if (c->cfg.mode != CTL_MODE_IPM_ONLY)
         carry_blend(c, end, endv, t_old);
-    ipm_switch(&c->m, c->step.k / c->model_fps);
-    c->m.next_T = c->ip.step_time;
+    ipm_switch(&c->m, c->step.k / c->sh->model_fps);
+    c->m.next_T = c->sh->ip.step_time;
     place_next(c);
     if (govern_speed(c))
         ipm_predict_end(&c->m, c->end_com, c->end_vel);
@@ -634,7 +620,7 @@ static st_status do_switch(ctl *c, const double last_dof[SKEL_NDOF])
 static void natural_landing(const ctl *c, double out[3])
 {
     const double *ce = c->end_com, *ve = c->end_vel, *a = c->land_off;
-    double back = (c->step.k - c->step.land) / c->model_fps;
+    double back = (c->step.k - c->step.land) / c->sh->model_fps;
     double yaw = c->h.turning ? c->h.target : c->h.yaw;
     double cy = cos(yaw), sy = sin(yaw);
     out[0] = ce[0] - ve[0] * back + cy * a[0] + sy * a[2];
@@ -765,14 +751,14 @@ static void lower_root_to_reach(ctl *c, double dof[SKEL_NDOF], int stance, doubl
     /* The landing foot's reach counts in as it settles, not all at once. */
     int land = c->step.land > 0 ? c->step.land : 1;
     double settle =
-        c->step.k > land ? (c->m.t * c->model_fps - land) / (double)(c->step.k - land) : 1.0;
+        c->step.k > land ? (c->m.t * c->sh->model_fps - land) / (double)(c->step.k - land) : 1.0;
     double wsw = c->landed ? smooth01(settle) : 0.0;
     double next_ankle[3] = {c->m.next[0], c->m.next[1] + skel_ankle_height(), c->m.next[2]};
     for (int side = 0; side < 2; side++) {
         double w = side == stance ? 1.0 : wsw;
         if (w <= 0.0)
             continue;
-        const double *a = side == stance ? c->stance_target
+        const double *a = side == stance ? c->lock_ankle[side]
                           : c->landed    ? c->lock_ankle[side]
                                          : next_ankle;
         const double *hip = p.pos[side == SKEL_LEFT ? SKEL_J_FEMUR_L : SKEL_J_FEMUR_R];
@@ -800,10 +786,10 @@ static void synthesize(ctl *c, double dt, ctl_frame *out)
     double com[3];
     ipm_com(&c->m, com);
     int stance = c->step.stance, sw = 1 - stance;
-    double u = c->m.t * c->model_fps, f[FEAT_DIM];
+    double u = c->m.t * c->sh->model_fps, f[FEAT_DIM];
     double *dof = out->dof;
     if (c->cfg.mode == CTL_MODE_IPM_ONLY) {
-        memcpy(f, c->start_feat, sizeof f);
+        memcpy(f, c->sh->start_feat, sizeof f);
     } else {
         interp_feat(c, u, f);
         for (int d = 0; d < FEAT_DIM; d++)
@@ -811,23 +797,12 @@ static void synthesize(ctl *c, double dt, ctl_frame *out)
     }
     feat_frame_to_dof(f, com[0], com[2], c->h.yaw, dof);
     dof[SKEL_ROOT_Y] = com[1];
-    /* Stance foot: locked. Flat, or, late in the stance when the data lifts its heel, rolling
-     * over the locked toe point as the data's foot does (the toe stays exactly put; without
-     * the heel-off the rear leg is too short at the switch and the pelvis must dip). */
-    double st_target[3];
-    memcpy(st_target, c->lock_ankle[stance], sizeof st_target);
-    if (c->cfg.heel_off && c->cfg.mode != CTL_MODE_IPM_ONLY && u > 0.5 * c->step.k) {
-        double an[3], tn[3], hn[3];
-        leg_points(dof, stance, an, hn, tn);
-        double w = smooth01((hn[1] - tn[1]) / ctl_heel_off);
-        for (int k = 0; k < 3; k++)
-            st_target[k] += w * (c->lock_toe[stance][k] + an[k] - tn[k] - st_target[k]);
-    }
-    memcpy(c->stance_target, st_target, sizeof st_target);
+    /* Stance foot: planted flat on its lock (a heel-off was tried and made drift and
+     * floating much worse; see docs/controller.md). */
     lower_root_to_reach(c, dof, stance, dt);
     /* The knee points along the locked foot: when the root turns over a planted foot, the leg
      * twists at the hip with it instead of asking the ankle for more twist than it has. */
-    plant_foot(c, dof, stance, st_target);
+    plant_foot(c, dof, stance, c->lock_ankle[stance]);
     double pole_sw[3];
 
     /* Swing foot. */
@@ -836,8 +811,6 @@ static void synthesize(ctl *c, double dt, ctl_frame *out)
     double ah = skel_ankle_height();
     int land = c->step.land > 0 ? c->step.land : 1;
     if (c->lift_pending) {
-        memcpy(c->lift_lock, c->lock_ankle[sw], sizeof c->lift_lock);
-        memcpy(c->lift_toe, c->lock_toe[sw], sizeof c->lift_toe);
         for (int k = 0; k < 3; k++)
             c->lift[k] = c->lock_ankle[sw][k] - a_nat[k];
         c->lift_pending = 0;
@@ -957,7 +930,7 @@ static void synthesize(ctl *c, double dt, ctl_frame *out)
  * generated rates, no pendulum, no contacts enforced. */
 static st_status step_gpdm_only(ctl *c, double dt, ctl_frame *out)
 {
-    double u = c->m.t * c->model_fps;
+    double u = c->m.t * c->sh->model_fps;
     if (u >= c->step.k) {
         double end[FEAT_DIM], endv[FEAT_DIM], t_old = c->m.t;
         end_of_step(c, end, endv);

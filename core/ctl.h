@@ -30,7 +30,6 @@ typedef struct ctl_config {
     double fps;    /* output frame rate, 36..120 */
     ctl_mode mode; /* CTL_MODE_FULL by default */
     uint64_t seed; /* for any randomised choice; 0 is a valid seed */
-    int heel_off;  /* 1: the stance foot rolls over its toe late in the stance (off by default) */
     /* Per-model precomputation (ctl_shared_create) for this mode, or NULL: then ctl_create
      * computes its own (a few milliseconds: servers create it once and pass it here). */
     const ctl_shared *shared;

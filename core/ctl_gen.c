@@ -39,13 +39,6 @@ void gen_foot_heights(const double f[FEAT_DIM], double *hl, double *hr)
     *hr = sf.toe[1];
 }
 
-int gen_lower_foot(const double f[FEAT_DIM])
-{
-    double hl, hr;
-    gen_foot_heights(f, &hl, &hr);
-    return hl <= hr ? SKEL_LEFT : SKEL_RIGHT;
-}
-
 st_status gen_begin(const gpdm_model *m, gpdm_ws *ws, const double start[FEAT_DIM], int stance,
                     double fps, gen_work *w)
 {

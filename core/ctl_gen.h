@@ -64,7 +64,4 @@ st_status gen_advance(const gpdm_model *m, gpdm_ws *ws, gen_work *w, int frames)
 st_status gen_step_make(const gpdm_model *m, gpdm_ws *ws, const double start[FEAT_DIM], int stance,
                         double fps, gen_work *w);
 
-/* The stance foot of a pose: the lower ankle. */
-int gen_lower_foot(const double f[FEAT_DIM]);
-
 #endif
