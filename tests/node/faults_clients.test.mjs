@@ -181,7 +181,11 @@ test('a message flood is rate limited with error replies, then closed; observers
     assert.ok(rl >= 2 && rl <= 5, `${rl} rate_limited replies in ${fmt((g.closed.at - tFlood) / 1000, 1)} s`);
     console.log(`# sustained flood: closed 1008 after ${fmt((g.closed.at - tFlood) / 1000, 2)} s with ${rl} rate_limited replies`);
     const t1 = nowMs();
-    m = await srv.metrics();
+    // The client can see the close before the server has reaped the session: wait for it.
+    m = await until(async () => {
+      const mm = await srv.metrics();
+      return mm.get('stride_sessions') <= 9 ? mm : null;
+    }, 3000, 'the flood session to be reaped');
     assert.equal(m.get('stride_sessions_closed_total{reason="rate_limited"}'), 1);
     assert.equal(m.get('stride_sessions'), 9);
     assertUnaffected('during the floods', await observe(obs, t0, t1));
