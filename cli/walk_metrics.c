@@ -246,6 +246,9 @@ json_t *walk_metrics_json(const walk_record *r, const walk_metrics_info *info, c
         json_decref(o);
         return NULL;
     }
+    json_object_set_new(o, "controller",
+                        json_pack("{s:I, s:I, s:I}", "governed", (json_int_t)r->governed, "pushed",
+                                  (json_int_t)r->pushed, "recoveries", (json_int_t)r->recoveries));
     /* A walk that went non-finite has no figures beyond its health. */
     if (metrics_compute(r->dof, r->n, r->fps, &mo, &m, &err) != ST_OK) {
         json_object_set_new(o, "error", json_string(err.msg));

@@ -162,6 +162,9 @@ int walk_run(const walk_script *s, const char *script_name, const walk_opts *o, 
         out->stance[k] = f.stance;
         memcpy(out->com + 3 * (size_t)k, f.com, sizeof f.com);
         out->latent_var[k] = f.latent_var;
+        out->governed = f.governed;
+        out->pushed = f.pushed;
+        out->recoveries = f.recoveries;
         out->step_index[k] = f.step_index;
         out->bad[k] = !frame_finite(&f);
         out->terrain_at[k] = out->nterrains - 1;

@@ -39,6 +39,8 @@ typedef struct walk_record {
     int nchanges;
     int *resets; /* first frame after each reset */
     int nresets;
+    /* The controller's interventions over the walk (ctl_frame counters at the last frame). */
+    uint64_t governed, pushed, recoveries;
 } walk_record;
 
 typedef void (*walk_progress_fn)(void *ud, int frame, int total);

@@ -43,6 +43,8 @@ static const double ctl_drop_release = 0.12; /* s: how the root comes back up */
 static const double ctl_lift_blend = 0.1;    /* s: a lifting leg's angles join the swing */
 static const double ctl_max_rise = 0.21;     /* m: most a footstep climbs or drops (one stair) */
 static const double ctl_reach_margin = 0.02; /* m: planted legs stay this much short of straight */
+static const double ctl_push_T = 0.2;        /* s: an ankle push's duration (keep_viable) */
+static const double ctl_push_max = 30.0;     /* rad/s^2: its largest peak */
 
 enum { CTL_NGAIT = 4 };
 
@@ -60,6 +62,7 @@ struct ctl_shared {
     int ngait;
     double gait_speed[CTL_NGAIT];
     ipm_orbit gait_orbit[CTL_NGAIT];
+    double gait_vvert[CTL_NGAIT]; /* each orbit's COM speed at vertical (m/s) */
 };
 
 struct ctl {
@@ -100,6 +103,7 @@ struct ctl {
     int gait;            /* index into sh->gait_* */
     uint64_t governed;   /* switches at which govern_speed acted */
     uint64_t recoveries; /* times recover_if_lost reset the pendulum */
+    uint64_t pushed;     /* switches at which keep_viable pushed */
     double time;
     /* gpdm-only root */
     double gx, gz;
@@ -236,7 +240,8 @@ static void place_next(ctl *c)
 {
     double n[3];
     memcpy(n, c->m.next, sizeof n);
-    foot_place(c->terr, c->m.pivot, c->m.dir, ctl_max_rise, n);
+    /* The COM must still be behind the footstep at the switch. */
+    foot_place(c->terr, c->m.pivot, c->m.dir, ctl_max_rise, fmax(0.1, c->m.plan_com + 0.08), n);
     ipm_set_next(&c->m, n);
     /* The end-of-step state only changes at these events (no per-frame rotation of the
      * pendulum), so it is predicted here once rather than every frame. */
@@ -359,6 +364,13 @@ st_status ctl_shared_create(const gpdm_model *model, ctl_mode mode, ctl_shared *
         q.speed = slower[g - 1];
         sh->gait_speed[g] = q.speed;
         ipm_orbit_solve(&q, &sh->gait_orbit[g]);
+    }
+    for (int g = 0; g < CTL_NGAIT; g++) {
+        ipm m;
+        ipm_params q = sh->ip;
+        q.speed = sh->gait_speed[g];
+        ipm_init(&m, &q, &sh->gait_orbit[g], 0.0, 0.0, 0.0, 0.0, SKEL_LEFT, q.step_time);
+        sh->gait_vvert[g] = ipm_vertical_speed(&m, NULL);
     }
     if (sh->model) {
         pick_start(sh);
@@ -519,6 +531,57 @@ static int govern_speed(ctl *c)
     return 0;
 }
 
+/* The pendulum must carry the COM over its pivot: a step that starts too far behind the pivot
+ * or too slow for the height it has to climb (the first tread, a footstep pushed forward onto
+ * a tread) would stall and fall back, or pass vertical so late that a descent's leg
+ * shortening never starts; one that starts too fast (a long drop) would vault off. The step is
+ * viable when the predicted speed at vertical is at least 0.6 x the gait's (at most 1.5 x the
+ * data's) and vertical comes in the first 75% of the step. Otherwise an ankle push over the
+ * first ctl_push_T of the step (ipm_set_push) makes it so, as gently as will do: smooth in
+ * acceleration, unlike a jump in velocity. Counted in c->pushed; returns 1 if it pushed. */
+static int viable(const ipm *m, double lo, double *v)
+{
+    double tv;
+    *v = ipm_vertical_speed(m, &tv);
+    return *v >= lo && tv <= 0.75 * m->T;
+}
+
+static int keep_viable(ctl *c)
+{
+    if (c->m.past_vertical)
+        return 0;
+    /* Slowing down for stairs is the foot placement's job: the upper bound is the data's
+     * gait's, not the current one's. */
+    double lo = 0.6 * c->sh->gait_vvert[c->gait], hi = 1.5 * c->sh->gait_vvert[0], v;
+    /* A push aims above the bound that triggered it: a step pushed only to the bound ends
+     * slow, and the short step planned from it vaults the next pivot (a box top). */
+    double aim = 0.8 * c->sh->gait_vvert[c->gait];
+    int slow = !viable(&c->m, lo, &v);
+    if (!slow && v <= hi)
+        return 0;
+    /* Bisection on the push: [a, b] brackets the gentlest one that does. */
+    double a = 0.0, b = slow ? ctl_push_max : -ctl_push_max;
+    ipm k = c->m;
+    for (int it = 0; it < 14; it++) {
+        double mid = 0.5 * (a + b), vm;
+        ipm_set_push(&k, mid, ctl_push_T);
+        int ok;
+        if (slow) {
+            ok = viable(&k, aim, &vm);
+        } else {
+            vm = ipm_vertical_speed(&k, NULL);
+            ok = vm <= hi; /* a stall (-1) counts: the gentlest brake is far from one */
+        }
+        if (ok)
+            b = mid;
+        else
+            a = mid;
+    }
+    ipm_set_push(&c->m, b, ctl_push_T);
+    c->pushed++;
+    return 1;
+}
+
 /* Last line of defence: a pendulum far off its orbit (COM more than 1.5 m from the pivot or
  * faster than 2.5x the walking speed, which only a numerical or planning failure produces) is
  * put back on the orbit where the COM is, facing the root's heading. The feet are re-locked
@@ -601,6 +664,10 @@ static st_status do_switch(ctl *c, const double last_dof[SKEL_NDOF])
     place_next(c);
     if (govern_speed(c))
         ipm_predict_end(&c->m, c->end_com, c->end_vel);
+    if (keep_viable(c)) {
+        ipm_plan(&c->m);
+        place_next(c);
+    }
     c->lift_pending = 1;
     c->swivel[st] = 0.0;
     c->lift_ankle[0] = last_dof[ankle_dof(old)];
@@ -1026,6 +1093,7 @@ st_status ctl_step(ctl *c, ctl_frame *out)
     out->latent_var = c->step.var;
     out->recoveries = c->recoveries;
     out->governed = c->governed;
+    out->pushed = c->pushed;
     for (int i = 0; i < SKEL_NDOF; i++)
         if (!isfinite(out->dof[i]))
             return ST_ENUMERIC;

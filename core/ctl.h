@@ -52,6 +52,7 @@ typedef struct ctl_frame {
     double latent[4];       /* GPDM latent point of this frame (0 in ipm-only mode) */
     double latent_var;      /* GPDM dynamics variance at the latent point, once per step */
     uint64_t governed;      /* support switches at which the speed governor acted (ctl.c) */
+    uint64_t pushed;        /* support switches at which an ankle push kept the step viable */
     uint64_t recoveries;    /* times the pendulum was put back on its orbit after a failure */
 } ctl_frame;
 

@@ -37,7 +37,7 @@ static int runs_along(const terrain *t, const double p[3], double dir, double s0
 }
 
 void foot_place(const terrain *t, const double pivot[3], double dir, double max_rise,
-                double next[3])
+                double min_ahead, double next[3])
 {
     double ux = sin(dir), uz = cos(dir);
     double plan = (next[0] - pivot[0]) * ux + (next[2] - pivot[2]) * uz;
@@ -69,8 +69,8 @@ void foot_place(const terrain *t, const double pivot[3], double dir, double max_
             want = lo;
         else if (want > hi)
             want = hi;
-        if (want < 0.1)
-            continue; /* not ahead of the pivot */
+        if (want < min_ahead)
+            continue;
         double cost = fabs(want - plan);
         if (cost < best_cost) {
             best_cost = cost;

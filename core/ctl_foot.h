@@ -16,9 +16,11 @@
  * set to the ground height there) on the terrain: along the walking direction dir (rad) it
  * moves to the level surface (a tread, a box top, the floor) nearest the plan that holds the
  * whole sole, never past a level more than max_rise above or below the stance pivot, so that
- * stairs are taken one tread per step; a surface shorter than the sole gets it centred. */
+ * stairs are taken one tread per step, and at least min_ahead ahead of the pivot (a footstep
+ * the COM has already passed at the switch would throw the pendulum forward); a surface
+ * shorter than the sole gets it centred. */
 void foot_place(const terrain *t, const double pivot[3], double dir, double max_rise,
-                double next[3]);
+                double min_ahead, double next[3]);
 
 /* Length of the shortest level run (a stair tread) along dir within dist of p, not counting
  * the run p stands on and the one the window cuts; 0 when there is none (flat ahead). */

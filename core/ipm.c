@@ -95,7 +95,7 @@ static st4 deriv(const ipm *m, st4 x)
 {
     prof q = profile(m, x.th);
     double dleg, leg = leg_of(&q, x.th, &dleg);
-    double acc = (m->p.g * sin(x.th) - 2.0 * dleg * x.w * x.w) / leg;
+    double acc = (m->p.g * sin(x.th) - 2.0 * dleg * x.w * x.w) / leg + m->push_now;
     double yacc = q.ddy * x.w * x.w + q.dy * acc;
     st4 d = {x.w, acc, x.dl, x.l * (m->p.g + yacc) / q.y};
     return d;
@@ -339,6 +339,16 @@ static void at_vertical(ipm *m, ipm_events *ev)
     m->dir += d;
 }
 
+/* The push's angular acceleration over a sub-step centred at step time t (held constant
+ * over the sub-step: its velocity stays continuous). */
+static double push_at(const ipm *m, double t)
+{
+    if (m->push == 0.0 || t >= m->push_T)
+        return 0.0;
+    double s = sin(IPM_PI * t / m->push_T);
+    return m->push * s * s;
+}
+
 double ipm_advance(ipm *m, double dt, ipm_events *ev)
 {
     if (ev)
@@ -361,6 +371,7 @@ double ipm_advance(ipm *m, double dt, ipm_events *ev)
         h = (dt - done) / n; /* equal sub-steps per call: frame-rate independent to O(h^4) */
         if (h > m->T - m->t)
             h = m->T - m->t;
+        m->push_now = push_at(m, m->t + 0.5 * h);
         st4 x = get(m), nx = rk4(m, x, h);
         if (!m->past_vertical && nx.th >= 0.0) {
             /* Stop exactly at vertical: locate the crossing, then integrate to it. */
@@ -487,6 +498,7 @@ double ipm_plan(ipm *m)
     if (x0 < -0.9 * tc * vs)
         x0 = -0.9 * tc * vs; /* the next pendulum must still pass vertical */
     double ahead = (c[0] - m->pivot[0]) * h[0] + (c[2] - m->pivot[2]) * h[1];
+    m->plan_com = ahead;
     double d = clampd(ahead - x0, m->p.step_min, m->p.step_max);
     /* The cap on the step must not put the foot under or behind the COM: a fast COM (after a
      * disturbance) then vaults the next pivot faster still. When the cap binds, keep the foot
@@ -508,6 +520,37 @@ double ipm_plan(ipm *m)
     m->next[2] = c[2] - x0 * h[1] - l0 * n[1];
     m->next_T = m->p.step_time;
     return d;
+}
+
+double ipm_vertical_speed(const ipm *m, double *t_vertical)
+{
+    if (t_vertical)
+        *t_vertical = INFINITY;
+    if (m->past_vertical)
+        return -1.0;
+    ipm k = *m;
+    k.p.substep = 2.0 * m->p.substep;
+    for (int guard = 0; guard < 8 && k.t < k.T; guard++) {
+        ipm_events ev;
+        ipm_advance(&k, k.T - k.t + 1.0, &ev);
+        if (ev.vertical) {
+            double v[3], h[2], n[2];
+            ipm_com_velocity(&k, v);
+            axes(k.frame_yaw, h, n);
+            if (t_vertical)
+                *t_vertical = k.t;
+            return v[0] * h[0] + v[2] * h[1];
+        }
+        if (ev.step_end)
+            break;
+    }
+    return -1.0;
+}
+
+void ipm_set_push(ipm *m, double acc, double duration)
+{
+    m->push = duration > 0.0 ? acc : 0.0;
+    m->push_T = duration;
 }
 
 void ipm_set_next(ipm *m, const double next[3])
@@ -551,6 +594,7 @@ void ipm_switch(ipm *m, double T)
     m->dtheta = sdot / ds_dth(&q, m->theta);
     m->t = 0.0;
     m->T = T;
+    m->push = m->push_now = 0.0;
     m->past_vertical = m->theta >= 0.0;
     m->steps++;
     ipm_plan(m);

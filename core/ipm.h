@@ -86,12 +86,15 @@ typedef struct ipm {
     double t, T; /* time since the step start, and the step's duration (s) */
     int past_vertical;
     double t_vertical;
-    double dir;         /* pendulum travel direction (rad) */
-    double pending_dir; /* desired direction to apply at the next vertical */
-    double next[3];     /* planned next pivot, world */
-    double next_T;      /* step duration assumed for the next step when planning */
-    uint64_t steps;     /* support switches so far */
-    double time;        /* total time advanced (s) */
+    double dir;          /* pendulum travel direction (rad) */
+    double pending_dir;  /* desired direction to apply at the next vertical */
+    double next[3];      /* planned next pivot, world */
+    double next_T;       /* step duration assumed for the next step when planning */
+    double plan_com;     /* ipm_plan's predicted COM at the switch, ahead of the pivot along dir */
+    double push, push_T; /* ankle push: peak angular acceleration (rad/s^2) and duration (s) */
+    double push_now;     /* its value over the current sub-step */
+    uint64_t steps;      /* support switches so far */
+    double time;         /* total time advanced (s) */
 } ipm;
 
 /* Computes the periodic orbit of params (bisection on the switch speed; about 1 ms). */
@@ -133,6 +136,18 @@ double ipm_plan(ipm *m);
 /* Replaces the planned next pivot (e.g. snapped to a tread); its y is the ground height there.
  * Also sets the front-half height profile for the height change next[1] - pivot[1]. */
 void ipm_set_next(ipm *m, const double next[3]);
+
+/* Sagittal COM speed at the moment the pendulum passes vertical, predicted from the current
+ * state (no rotation), or -1 if it would not pass vertical within this step (it falls back)
+ * or already has. t_vertical (may be NULL) gets the step time of that moment (s), or
+ * INFINITY. */
+double ipm_vertical_speed(const ipm *m, double *t_vertical);
+
+/* An ankle push for the start of this step: an angular acceleration acc * sin^2(pi t / duration)
+ * for t < duration (acc < 0 brakes). The point mass has no ankle; the push stands in for the
+ * trailing leg's push-off and the stance ankle's torque where the pendulum alone would not
+ * carry the COM over the next tread. ipm_switch clears it. */
+void ipm_set_push(ipm *m, double acc, double duration);
 
 /* Predicted state at the end of the current step (the copy runs with no rotation). */
 void ipm_predict_end(const ipm *m, double c[3], double v[3]);

@@ -37,7 +37,7 @@ static int sole_level(const terrain *t, const double n[3], double h)
 static void test_flat_unchanged(void)
 {
     double pivot[3] = {0.1, 0.0, 1.0}, n[3] = {-0.05, 7.0, 1.62};
-    foot_place(NULL, pivot, 0.0, 0.21, n);
+    foot_place(NULL, pivot, 0.0, 0.21, 0.1, n);
     CHECK_NEAR(n[0], -0.05, 1e-12);
     CHECK_NEAR(n[2], 1.62, 1e-12);
     CHECK_NEAR(n[1], 0.0, 1e-12);
@@ -49,12 +49,12 @@ static void test_one_tread_per_step(void)
     stairs(&t, 2.0, 0.16, 0.29, 6);
     /* Pivot on the floor just before the flight; the plan (0.62 m) would skip a tread. */
     double pivot[3] = {0.0, 0.0, 1.75}, n[3] = {0.0, 0.0, 2.37};
-    foot_place(&t, pivot, 0.0, 0.21, n);
+    foot_place(&t, pivot, 0.0, 0.21, 0.1, n);
     CHECK_NEAR(n[1], 0.16, 1e-9);
     CHECK(sole_level(&t, n, 0.16));
     /* From the first tread, the next plan lands one tread up, not two. */
     double p2[3] = {n[0], n[1], n[2]}, n2[3] = {0.0, 0.0, n[2] + 0.62};
-    foot_place(&t, p2, 0.0, 0.21, n2);
+    foot_place(&t, p2, 0.0, 0.21, 0.1, n2);
     CHECK_NEAR(n2[1], 0.32, 1e-9);
     CHECK(sole_level(&t, n2, 0.32));
 }
@@ -70,7 +70,7 @@ static void test_no_step_past_a_wall(void)
     st_error err;
     CHECK_EQ_INT(terrain_add(&t, &f, &err), ST_OK);
     double pivot[3] = {0.0, 0.0, 1.5}, n[3] = {0.0, 0.0, 2.2};
-    foot_place(&t, pivot, 0.0, 0.21, n);
+    foot_place(&t, pivot, 0.0, 0.21, 0.1, n);
     CHECK_NEAR(n[1], 0.0, 1e-12);
     CHECK(n[2] + FOOT_TOE_AHEAD <= 2.0 + 1e-9); /* the sole stays in front of the box */
 }
