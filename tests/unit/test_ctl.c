@@ -209,14 +209,16 @@ static void test_turn(void)
     ctl_destroy(c);
 }
 
-/* Stairs ahead: the root climbs. */
-static void test_stairs_climb(void)
+/* Six steps up, a landing, six steps down (data/scripts/stairs.json): in full and ipm-only
+ * mode the walk climbs to the landing and back to the floor one tread per step, without the
+ * recovery the pendulum needs when a step stalls or vaults (the ankle push keeps it viable). */
+static void stairs_walk(ctl_mode mode)
 {
     terrain t;
     terrain_init_flat(&t);
-    terrain_feature ft = {0};
-    ft.kind = TERRAIN_STAIRS;
-    ft.u.stairs = (terrain_stairs){.x = 0.0,
+    terrain_feature up = {0}, down;
+    up.kind = TERRAIN_STAIRS;
+    up.u.stairs = (terrain_stairs){.x = 0.0,
                                    .z = 3.0,
                                    .heading = 0.0,
                                    .rise = 0.16,
@@ -224,22 +226,46 @@ static void test_stairs_climb(void)
                                    .width = 2.0,
                                    .count = 6,
                                    .down = 0,
-                                   .landing = 3.0};
+                                   .landing = 1.5};
+    down = up;
+    down.u.stairs.z = 6.24;
+    down.u.stairs.down = 1;
+    down.u.stairs.landing = 0.0;
     st_error err;
-    CHECK_EQ_INT(terrain_add(&t, &ft, &err), ST_OK);
-    ctl *c = make(CTL_MODE_FULL, &t);
+    CHECK_EQ_INT(terrain_add(&t, &up, &err), ST_OK);
+    CHECK_EQ_INT(terrain_add(&t, &down, &err), ST_OK);
+    ctl *c = make(mode, &t);
     if (!c)
         return;
     ctl_frame f;
-    double ymax = 0.0;
-    for (int i = 0; i < 36 * 12; i++) {
+    double ymax = 0.0, last_y = 0.0, jump = 0.0;
+    uint64_t last_step = 0;
+    for (int i = 0; i < 36 * 14; i++) {
         CHECK_EQ_INT(ctl_step(c, &f), ST_OK);
         ymax = fmax(ymax, f.foot_current[1]);
+        if (f.step_index != last_step) {
+            jump = fmax(jump, fabs(f.foot_current[1] - last_y));
+            last_y = f.foot_current[1];
+            last_step = f.step_index;
+        }
     }
-    printf("  stairs: highest stance pivot %.2f m (top tread 0.96), %llu recoveries\n", ymax,
-           (unsigned long long)f.recoveries);
-    CHECK(ymax > 0.3);
+    printf("  stairs (%s): highest pivot %.2f m (landing 0.96), largest tread change per step "
+           "%.2f m, ends at z %.2f y %.2f, %llu pushes, %llu recoveries\n",
+           mode == CTL_MODE_FULL ? "full" : "ipm-only", ymax, jump, f.com[2], f.foot_current[1],
+           (unsigned long long)f.pushed, (unsigned long long)f.recoveries);
+    CHECK(ymax > 0.95);
+    CHECK(jump < 0.17);              /* one tread (0.16) at a time */
+    CHECK(f.com[2] > 8.0);           /* past the last step down (z 7.98) */
+    CHECK(f.foot_current[1] < 1e-9); /* back on the floor */
+    CHECK(f.pushed > 0);
+    CHECK(f.recoveries == 0);
     ctl_destroy(c);
+}
+
+static void test_stairs_walk(void)
+{
+    stairs_walk(CTL_MODE_FULL);
+    stairs_walk(CTL_MODE_IPM_ONLY);
 }
 
 static void test_bad_input(void)
@@ -277,7 +303,7 @@ int main(void)
     RUN(test_gpdm_only_straight);
     RUN(test_deterministic);
     RUN(test_turn);
-    RUN(test_stairs_climb);
+    RUN(test_stairs_walk);
     gpdm_model_free(model);
     return test_summary();
 }
