@@ -100,17 +100,17 @@ double leg_reach(double dof[SKEL_NDOF], int side, const double target[3], const 
     return err;
 }
 
-/* Toe point for ankle angles a (flex, twist) given the tibia's world frame and the ankle. */
+/* Toe point for ankle angles a (flex, twist) given the tibia's world frame and the ankle, and
+ * the toes' local rotation lt (which the ankle angles do not change). */
 static void toe_for(double dof[SKEL_NDOF], const leg_idx *l, const skel_pose *p, const double a[2],
-                    double toe[3])
+                    const double lt[9], double toe[3])
 {
     double save0 = dof[l->ankle], save1 = dof[l->ankle + 1];
     dof[l->ankle] = a[0];
     dof[l->ankle + 1] = a[1];
     skel_pose q;
-    double lf[9], lt[9], o[3];
+    double lf[9], o[3];
     skel_local_rotation(l->foot, dof, lf);
-    skel_local_rotation(l->toes, dof, lt);
     memcpy(q.pos[l->foot], p->pos[l->foot], sizeof q.pos[0]);
     rot3_mul(p->rot[l->tibia], lf, q.rot[l->foot]);
     rot3_apply(q.rot[l->foot], skel_joint(l->toes)->offset, o);
@@ -129,9 +129,10 @@ double leg_point_foot(double dof[SKEL_NDOF], int side, const double toe_target[3
     leg_idx l = leg_of(side);
     skel_pose p;
     skel_fk_chain(dof, l.toes, &p);
-    double a[2] = {dof[l.ankle], dof[l.ankle + 1]}, toe[3], err = 0.0;
+    double a[2] = {dof[l.ankle], dof[l.ankle + 1]}, toe[3], err = 0.0, lt[9];
+    skel_local_rotation(l.toes, dof, lt);
     for (int it = 0; it < 5; it++) {
-        toe_for(dof, &l, &p, a, toe);
+        toe_for(dof, &l, &p, a, lt, toe);
         double r[3], J[3][2];
         for (int k = 0; k < 3; k++)
             r[k] = toe[k] - toe_target[k];
@@ -142,7 +143,7 @@ double leg_point_foot(double dof[SKEL_NDOF], int side, const double toe_target[3
         for (int c = 0; c < 2; c++) {
             double b[2] = {a[0], a[1]}, tb[3];
             b[c] += h;
-            toe_for(dof, &l, &p, b, tb);
+            toe_for(dof, &l, &p, b, lt, tb);
             for (int k = 0; k < 3; k++)
                 J[k][c] = (tb[k] - toe[k]) / h;
         }
@@ -167,7 +168,7 @@ double leg_point_foot(double dof[SKEL_NDOF], int side, const double toe_target[3
     }
     a[0] = dof[l.ankle];
     a[1] = dof[l.ankle + 1];
-    toe_for(dof, &l, &p, a, toe);
+    toe_for(dof, &l, &p, a, lt, toe);
     double r[3] = {toe[0] - toe_target[0], toe[1] - toe_target[1], toe[2] - toe_target[2]};
     return sqrt(r[0] * r[0] + r[1] * r[1] + r[2] * r[2]);
 }
