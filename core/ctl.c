@@ -37,6 +37,7 @@ static const double ctl_blend_tau = 0.08;  /* s: decay of pose offsets hidden at
 static const double ctl_lift_tau = 0.15;   /* s: decay of the lifting foot's offset */
 static const double ctl_corr_tau = 0.12;   /* s: filter of the swing-foot correction */
 static const double ctl_clearance = 0.035; /* m: swing sole above terrain changes */
+static const double ctl_toe_lead = 0.04;   /* m: and that far past its toe */
 static const double ctl_leg_buffer = 0.005;
 static const double ctl_drop_soft = 0.015;   /* m: rounding of the root's reach limit */
 static const double ctl_drop_release = 0.12; /* s: how the root comes back up */
@@ -241,7 +242,14 @@ static void place_next(ctl *c)
     double n[3];
     memcpy(n, c->m.next, sizeof n);
     /* The COM must still be behind the footstep at the switch. */
-    foot_place(c->terr, c->m.pivot, c->m.dir, ctl_max_rise, fmax(0.1, c->m.plan_com + 0.08), n);
+    double ahead = fmax(0.1, c->m.plan_com + 0.08);
+    foot_place(c->terr, c->m.pivot, c->m.dir, ctl_max_rise, ahead, n);
+    /* A step up or down changes the lateral dynamics: re-solve the width for it, then put
+     * the moved footstep on the terrain again (near the side of a flight it may leave it). */
+    double m0[2] = {n[0], n[2]};
+    ipm_plan_lateral(&c->m, n);
+    if (n[0] != m0[0] || n[2] != m0[1])
+        foot_place(c->terr, c->m.pivot, c->m.dir, ctl_max_rise, ahead, n);
     ipm_set_next(&c->m, n);
     /* The end-of-step state only changes at these events (no per-frame rotation of the
      * pendulum), so it is predicted here once rather than every frame. */
@@ -465,6 +473,14 @@ st_status ctl_set_direction(ctl *c, double dx, double dz)
 void ctl_set_terrain(ctl *c, const terrain *terr)
 {
     c->terr = terr;
+    /* The footstep in flight was planned on the old ground: plan it again on the new one (the
+     * planted foot stays where it stands), so that a staircase that appears just ahead is
+     * still taken one tread at a time. */
+    if (c->cfg.mode != CTL_MODE_GPDM_ONLY && !c->landed) {
+        select_gait(c);
+        ipm_plan(&c->m);
+        place_next(c);
+    }
 }
 
 /* ---- one output frame ----------------------------------------------------------------- */
@@ -875,7 +891,7 @@ static void synthesize(ctl *c, double dt, ctl_frame *out)
     /* Swing foot. */
     double a_nat[3], toe_nat[3], target[3];
     leg_foot(dof, sw, a_nat, toe_nat);
-    double ah = skel_ankle_height();
+    double ah = skel_ankle_height(), margin = 0.0;
     int land = c->step.land > 0 ? c->step.land : 1;
     if (c->lift_pending) {
         for (int k = 0; k < 3; k++)
@@ -909,8 +925,7 @@ static void synthesize(ctl *c, double dt, ctl_frame *out)
         /* Clearance: over a terrain change the sole stays above everything it passes. */
         double g_hi = foot_swept_height(c->terr, target, c->m.dir);
         double g_lo = fmin(c->swing_start[1], c->m.next[1]);
-        double margin =
-            g_hi > g_lo + 1e-3 ? ctl_clearance * (1.0 - smooth01((s - 0.8) / 0.2)) : 0.0;
+        margin = g_hi > g_lo + 1e-3 ? ctl_clearance * (1.0 - smooth01((s - 0.8) / 0.2)) : 0.0;
         double floor_y = fmax(g_hi, ground(c, target[0], target[2])) + ah + margin;
         if (s < 1.0 && target[1] < floor_y)
             target[1] = floor_y;
@@ -966,11 +981,22 @@ static void synthesize(ctl *c, double dt, ctl_frame *out)
         leg_dofs_set(dof, sw, now);
     }
     /* The swing sole never goes into the ground: a heel-strike or toe-off pose held near the
-     * floor can put a sole point below it; lift the ankle by that much. */
-    {
+     * floor can put a sole point below it, and a toe pitched down past a nosing can catch it
+     * (the ankle's clearance alone does not see the toe). Lift the ankle by what is missing:
+     * the sole's lowest end above the highest ground under the sole, plus the swing margin.
+     * The lift moves the shin, which pitches the foot: a few passes. */
+    for (int pass = 0; pass < 3; pass++) {
         double an[3], hn[3], tn[3];
         leg_points(dof, sw, an, hn, tn);
         double pen = fmax(ground(c, hn[0], hn[2]) - hn[1], ground(c, tn[0], tn[2]) - tn[1]);
+        if (!c->landed && margin > 0.0) {
+            /* A little past the toe too: a toe rising close to a riser passes near its
+             * nosing. */
+            double d[2] = {tn[0] - hn[0], tn[2] - hn[2]}, l = hypot(d[0], d[1]);
+            double ext = l > 1e-6 ? ctl_toe_lead / l : 0.0;
+            double tx[3] = {tn[0] + ext * d[0], tn[1], tn[2] + ext * d[1]};
+            pen = fmax(pen, foot_segment_height(c->terr, hn, tx) + margin - fmin(hn[1], tn[1]));
+        }
         if (pen > 0.0) {
             double lifted[3] = {an[0], an[1] + pen, an[2]},
                    dk[2] = {dof[ankle_dof(sw)], dof[ankle_dof(sw) + 1]};
@@ -980,6 +1006,8 @@ static void synthesize(ctl *c, double dt, ctl_frame *out)
             dof[ankle_dof(sw)] = dk[0];
             dof[ankle_dof(sw) + 1] = dk[1];
         }
+        if (pen < 5e-4)
+            break;
     }
     out->contact[stance] = 1;
     if (c->cfg.mode != CTL_MODE_IPM_ONLY) {

@@ -79,7 +79,8 @@ void ctl_destroy(ctl *c);
 st_status ctl_set_direction(ctl *c, double dx, double dz);
 /* Same, as a heading in radians (0 = +Z, positive = counter-clockwise from above). */
 st_status ctl_set_heading(ctl *c, double heading);
-/* Replaces the terrain (NULL = flat ground). Takes effect for footsteps planned from now on. */
+/* Replaces the terrain (NULL = flat ground). The footstep in flight is planned again on it
+ * (unless the swing foot has landed); the planted foot stays where it stands. */
 void ctl_set_terrain(ctl *c, const terrain *terr);
 /* Back to the start state (origin, facing +Z, frame 0). */
 void ctl_reset(ctl *c);

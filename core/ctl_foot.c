@@ -113,6 +113,16 @@ double foot_swept_height(const terrain *t, const double p[3], double dir)
     return hmax;
 }
 
+double foot_segment_height(const terrain *t, const double a[3], const double b[3])
+{
+    double hmax = -INFINITY;
+    for (int i = 0; i <= 8; i++) {
+        double u = i / 8.0;
+        hmax = fmax(hmax, terrain_height(t, a[0] + u * (b[0] - a[0]), a[2] + u * (b[2] - a[2])));
+    }
+    return hmax;
+}
+
 double foot_toe_reach(void)
 {
     double dof[SKEL_NDOF] = {0};

@@ -33,6 +33,10 @@ void foot_place_keep(const terrain *t, double p[3]);
  * toe leads over a nosing). */
 double foot_swept_height(const terrain *t, const double p[3], double dir);
 
+/* Highest ground under the horizontal segment from a to b (x, z; 9 samples): under a sole
+ * from heel to toe. */
+double foot_segment_height(const terrain *t, const double a[3], const double b[3]);
+
 /* Horizontal ankle-to-toe-point distance of a flat foot (m), from the skeleton. */
 double foot_toe_reach(void);
 

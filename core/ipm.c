@@ -217,6 +217,16 @@ void ipm_orbit_solve(const ipm_params *p, ipm_orbit *o)
     o->dx0_dv = -tc * tanh(2.0 * p->step_time / tc);
 }
 
+/* Clamp of a step's lateral start offset (sg: the sign of that stance's side). */
+static double lateral_clamp(double l0, double sg)
+{
+    if (sg * l0 < 0.03)
+        l0 = sg * 0.03;
+    if (sg * l0 > 0.40)
+        l0 = sg * 0.40;
+    return l0;
+}
+
 /* ---- state access ------------------------------------------------------------------------- */
 
 static void axes(double yaw, double h[2], double n[2])
@@ -510,14 +520,15 @@ double ipm_plan(ipm *m)
      * stance mirrors the right-stance orbit. */
     double sg = m->stance == 0 ? 1.0 : -1.0; /* sign of the next stance's offset */
     const double *phi = o->lat_phi;
-    double l0 = (-sg * o->dlat0 - phi[3] * vl) / phi[2];
-    if (sg * l0 < 0.03)
-        l0 = sg * 0.03;
-    if (sg * l0 > 0.40)
-        l0 = sg * 0.40;
+    double l0 = lateral_clamp((-sg * o->dlat0 - phi[3] * vl) / phi[2], sg);
     m->next[0] = c[0] - x0 * h[0] - l0 * n[0];
     m->next[1] = m->pivot[1];
     m->next[2] = c[2] - x0 * h[1] - l0 * n[1];
+    memcpy(m->plan_c, c, sizeof m->plan_c);
+    m->plan_vs = vs;
+    m->plan_vl = vl;
+    m->plan_x0 = x0;
+    m->plan_l0 = l0;
     m->next_T = m->p.step_time;
     return d;
 }
@@ -551,6 +562,49 @@ void ipm_set_push(ipm *m, double acc, double duration)
 {
     m->push = duration > 0.0 ? acc : 0.0;
     m->push_T = duration;
+}
+
+void ipm_plan_lateral(const ipm *m, double next[3])
+{
+    double rise = next[1] - m->pivot[1];
+    if (m->p.rigid || fabs(rise) < 1e-6)
+        return;
+    /* The next step as ipm_switch would start it, its profile assuming the flight goes on. */
+    ipm q;
+    memset(&q, 0, sizeof q);
+    q.p = m->p;
+    q.orbit = m->orbit;
+    double y0 = m->plan_c[1] - next[1];
+    q.y_top = m->p.y_top;
+    q.y_start = y0;
+    q.th_start = q.theta = atan2(m->plan_x0, y0);
+    q.y_end = rise > 0.0 ? q.y_top : q.y_top + rise;
+    q.th_end = m->orbit.th_switch;
+    prof pr = profile(&q, q.theta);
+    double w = m->plan_vs / ds_dth(&pr, q.theta);
+    if (!(w > 0.0))
+        return;
+    /* Its lateral state transition over the step: two unit solutions of the linear lateral
+     * equation along the same sagittal motion. */
+    st4 a = {q.theta, w, 1.0, 0.0}, b = {q.theta, w, 0.0, 1.0};
+    double T = m->next_T, t = 0.0, hh = 2.0 * m->p.substep;
+    while (t < T - 1e-12) {
+        double st = fmin(hh, T - t);
+        a = rk4(&q, a, st);
+        b = rk4(&q, b, st);
+        t += st;
+        if (a.w <= 0.0)
+            return; /* it would stall: the flat orbit's guess is as good as any */
+    }
+    double phi2 = a.dl, phi3 = b.dl;
+    if (!(fabs(phi2) > 1e-9))
+        return;
+    double sg = m->stance == 0 ? 1.0 : -1.0;
+    double l0 = lateral_clamp((-sg * m->orbit.dlat0 - phi3 * m->plan_vl) / phi2, sg);
+    double h[2], n[2];
+    axes(m->dir, h, n);
+    next[0] -= (l0 - m->plan_l0) * n[0];
+    next[2] -= (l0 - m->plan_l0) * n[1];
 }
 
 void ipm_set_next(ipm *m, const double next[3])

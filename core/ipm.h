@@ -86,11 +86,12 @@ typedef struct ipm {
     double t, T; /* time since the step start, and the step's duration (s) */
     int past_vertical;
     double t_vertical;
-    double dir;          /* pendulum travel direction (rad) */
-    double pending_dir;  /* desired direction to apply at the next vertical */
-    double next[3];      /* planned next pivot, world */
-    double next_T;       /* step duration assumed for the next step when planning */
-    double plan_com;     /* ipm_plan's predicted COM at the switch, ahead of the pivot along dir */
+    double dir;         /* pendulum travel direction (rad) */
+    double pending_dir; /* desired direction to apply at the next vertical */
+    double next[3];     /* planned next pivot, world */
+    double next_T;      /* step duration assumed for the next step when planning */
+    double plan_com;    /* ipm_plan's predicted COM at the switch, ahead of the pivot along dir */
+    double plan_c[3], plan_vs, plan_vl, plan_x0, plan_l0; /* and the rest of that plan */
     double push, push_T; /* ankle push: peak angular acceleration (rad/s^2) and duration (s) */
     double push_now;     /* its value over the current sub-step */
     uint64_t steps;      /* support switches so far */
@@ -133,6 +134,13 @@ void ipm_switch(ipm *m, double T);
  * ground height unchanged from the current pivot. Returns the planned sagittal distance from
  * the current pivot along dir. */
 double ipm_plan(ipm *m);
+/* Re-solves the lateral offset of a planned footstep (next: ipm_plan's, moved along dir and
+ * given its ground height, e.g. by terrain snapping) for the height change next[1] - pivot[1]:
+ * the next step's lateral transition is integrated along its own height profile (a climbing
+ * step's COM starts low and rises, which makes the lateral motion diverge faster than on the
+ * flat orbit the plan assumed). No change on level footsteps. Only right after ipm_plan. */
+void ipm_plan_lateral(const ipm *m, double next[3]);
+
 /* Replaces the planned next pivot (e.g. snapped to a tread); its y is the ground height there.
  * Also sets the front-half height profile for the height change next[1] - pivot[1]. */
 void ipm_set_next(ipm *m, const double next[3]);
