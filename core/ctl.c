@@ -35,9 +35,12 @@
 
 static const double ctl_blend_tau = 0.08;  /* s: decay of pose offsets hidden at switches */
 static const double ctl_lift_tau = 0.15;   /* s: decay of the lifting foot's offset */
-static const double ctl_corr_tau = 0.12;   /* s: filter of the swing-foot correction */
 static const double ctl_clearance = 0.035; /* m: swing sole above terrain changes */
 static const double ctl_toe_lead = 0.04;   /* m: and that far past its toe */
+/* m: a swing leg stops this short of straight (the data's heel strikes nearly straight; the
+ * planted legs keep ctl_reach_margin), its reach saturating over ctl_soft_reach. */
+static const double ctl_swing_buffer = 0.001;
+static const double ctl_soft_reach = 0.02;
 static const double ctl_leg_buffer = 0.005;
 static const double ctl_drop_soft = 0.015;   /* m: rounding of the root's reach limit */
 static const double ctl_drop_release = 0.12; /* s: how the root comes back up */
@@ -95,7 +98,8 @@ struct ctl {
     double lift_leg[LEG_NDOF];     /* and all its leg angles */
     int lift_leg_valid;            /* 0 in the first step: its swing foot never stood */
     int lift_pending;
-    double corr[3]; /* filtered swing-foot correction toward the planned footstep */
+    double corr[3], corr_v[3], corr_a[3]; /* swing-foot correction toward the footstep, and
+                                           * its rate and acceleration (minjerk_step) */
     int landed;
     double land_y0; /* swing ankle height at landing */
     double land_ankle_dofs[2];
@@ -296,6 +300,8 @@ void ctl_reset(ctl *c)
     memset(c->blend, 0, sizeof c->blend);
     memset(c->blend_v, 0, sizeof c->blend_v);
     memset(c->corr, 0, sizeof c->corr);
+    memset(c->corr_v, 0, sizeof c->corr_v);
+    memset(c->corr_a, 0, sizeof c->corr_a);
     memset(c->lift, 0, sizeof c->lift);
     c->lift_pending = 0;
     c->landed = 0;
@@ -632,6 +638,8 @@ static void recover_if_lost(ctl *c)
     flat_foot_at(c->m.pivot, c->h.yaw, c->lock_ankle[stance], c->lock_toe[stance]);
     c->landed = 0;
     memset(c->corr, 0, sizeof c->corr);
+    memset(c->corr_v, 0, sizeof c->corr_v);
+    memset(c->corr_a, 0, sizeof c->corr_a);
 }
 
 /* The current step's last pose and its rate (per second, backward difference). */
@@ -695,7 +703,29 @@ static st_status do_switch(ctl *c, const double last_dof[SKEL_NDOF])
            sizeof c->swing_start);
     c->landed = 0;
     memset(c->corr, 0, sizeof c->corr);
+    memset(c->corr_v, 0, sizeof c->corr_v);
+    memset(c->corr_a, 0, sizeof c->corr_a);
     return ST_OK;
+}
+
+/* One step of dt along the minimum-jerk path from (x, v, a) to (X, 0, 0) in time T > 0 (the
+ * quintic's closed form); lands exactly when T <= dt. */
+static void minjerk_step(double *x, double *v, double *a, double X, double T, double dt)
+{
+    if (T <= dt + 1e-9) {
+        *x = X;
+        *v = *a = 0.0;
+        return;
+    }
+    double x0 = *x, v0 = *v, a0 = *a, h = X - x0;
+    double T2 = T * T, T3 = T2 * T;
+    double c3 = (20.0 * h - 12.0 * v0 * T - 3.0 * a0 * T2) / (2.0 * T3);
+    double c4 = (-30.0 * h + 16.0 * v0 * T + 3.0 * a0 * T2) / (2.0 * T3 * T);
+    double c5 = (12.0 * h - 6.0 * v0 * T - a0 * T2) / (2.0 * T3 * T2);
+    double t = dt, t2 = t * t, t3 = t2 * t;
+    *x = x0 + v0 * t + 0.5 * a0 * t2 + c3 * t3 + c4 * t3 * t + c5 * t3 * t2;
+    *v = v0 + a0 * t + 3.0 * c3 * t2 + 4.0 * c4 * t3 + 5.0 * c5 * t3 * t;
+    *a = a0 + 6.0 * c3 * t + 12.0 * c4 * t2 + 20.0 * c5 * t3;
 }
 
 /* Where the swing ankle would land with no correction: the landing pose's ankle, relative to
@@ -809,6 +839,26 @@ static void plant_foot(ctl *c, double dof[SKEL_NDOF], int side, const double tar
     }
 }
 
+/* A swing target beyond the leg's reach would straighten the knee against the IK's limit
+ * and hold it there (a jolt in the knee, and a stiff leg until landing): pull it in along the
+ * hip-target line so that the reach saturates smoothly over the last ctl_soft_reach. */
+static void soften_reach(const double dof[SKEL_NDOF], int side, double target[3])
+{
+    skel_pose p;
+    int femur = side == SKEL_LEFT ? SKEL_J_FEMUR_L : SKEL_J_FEMUR_R;
+    skel_fk_chain(dof, femur, &p);
+    const double *hip = p.pos[femur];
+    double v[3] = {target[0] - hip[0], target[1] - hip[1], target[2] - hip[2]};
+    double d = sqrt(v[0] * v[0] + v[1] * v[1] + v[2] * v[2]);
+    double full = skel_thigh_length() + skel_shin_length() - ctl_swing_buffer;
+    double knee0 = full - ctl_soft_reach;
+    if (!(d > knee0))
+        return;
+    double soft = knee0 + ctl_soft_reach * (1.0 - exp(-(d - knee0) / ctl_soft_reach));
+    for (int k = 0; k < 3; k++)
+        target[k] = hip[k] + v[k] * (soft / d);
+}
+
 /* max(x, 0) with the corner rounded over +-w (C1): the root starts down a little before the
  * leg is at its limit instead of with a kink. */
 static double soft_pos(double x, double w)
@@ -911,15 +961,17 @@ static void synthesize(ctl *c, double dt, ctl_frame *out)
                 target[k] = (1.0 - w) * c->swing_start[k] + w * c->m.next[k];
             target[1] += ah + 0.08 * sin(CTL_PI * fmin(s, 1.0));
         } else {
-            double N[3], a = 1.0 - exp(-dt / ctl_corr_tau);
+            double N[3];
             natural_landing(c, N);
-            /* The filter hides the jumps of the plan at vertical; the last third of the swing
-             * closes its lag, so the foot comes down exactly on the planned footstep. */
-            double exact = smooth01((s - 0.65) / 0.35);
+            /* The correction from the natural landing point to the planned footstep follows a
+             * minimum-jerk path that lands exactly at the landing frame: a jump of the plan at
+             * vertical costs an acceleration of about 6 dX / (time to go)^2, spread over the
+             * rest of the swing. */
+            double togo = (land - u) / c->sh->model_fps + dt;
             for (int k = 0; k < 3; k++) {
-                c->corr[k] += a * (P[k] - N[k] - c->corr[k]);
-                double want = c->corr[k] + exact * (P[k] - N[k] - c->corr[k]);
-                target[k] = a_nat[k] + wl * c->lift[k] + smooth01(s) * want;
+                if (dt > 0.0)
+                    minjerk_step(&c->corr[k], &c->corr_v[k], &c->corr_a[k], P[k] - N[k], togo, dt);
+                target[k] = a_nat[k] + wl * c->lift[k] + c->corr[k];
             }
         }
         /* Clearance: over a terrain change the sole stays above everything it passes. */
@@ -957,7 +1009,10 @@ static void synthesize(ctl *c, double dt, ctl_frame *out)
         out->contact[sw] = w >= 1.0; /* planted once it has settled flat */
     } else {
         blend_pole(dof, sw, c->plant_pole[sw], wl, pole_sw);
-        leg_reach(dof, sw, target, pole_sw, ctl_leg_buffer);
+        double reach_to[3];
+        memcpy(reach_to, target, sizeof reach_to);
+        soften_reach(dof, sw, reach_to);
+        leg_reach(dof, sw, reach_to, pole_sw, ctl_swing_buffer);
         if (c->cfg.mode == CTL_MODE_IPM_ONLY) {
             double tt[3] = {target[0] + foot_toe_reach() * sin(c->h.yaw), target[1] - ah,
                             target[2] + foot_toe_reach() * cos(c->h.yaw)};
