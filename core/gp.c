@@ -695,11 +695,25 @@ st_status gp_rbf_grad(const double *kinv, const double *t, const double *e, size
                            gx, ldgx, sums);
 }
 
-void gp_kvec(const double *xs, const double *x, size_t ldx, size_t n, size_t q, double gamma,
-             double amp, double a_lin, double *k)
+/* k against every training point, four at a time (the same operations per lane as the scalar
+ * tail, so the same bits); Q > 0 fixes the latent dimension at compile time. */
+GP__INLINE void gp__kvec_impl(const double *xs, const double *x, size_t ldx, size_t n, size_t q,
+                              double c, double amp, double a_lin, double *k, size_t Q)
 {
-    double c = -0.5 * gamma;
-    for (size_t i = 0; i < n; i++) {
+    if (Q)
+        q = Q;
+    size_t i = 0;
+    for (; i + 4 <= n; i += 4) {
+        gp__v4 r = {0.0, 0.0, 0.0, 0.0}, lin = r;
+        for (size_t d = 0; d < q; d++) {
+            gp__v4 xi = gp__load(x + i + d * ldx);
+            gp__v4 diff = xs[d] - xi;
+            r += diff * diff;
+            lin += xs[d] * xi;
+        }
+        gp__store(k + i, gp__exp4(c * r) * amp + a_lin * lin);
+    }
+    for (; i < n; i++) {
         double r = 0.0, lin = 0.0;
         for (size_t d = 0; d < q; d++) {
             double xi = x[i + d * ldx];
@@ -709,6 +723,35 @@ void gp_kvec(const double *xs, const double *x, size_t ldx, size_t n, size_t q, 
         }
         k[i] = gp__exp1(c * r) * amp + a_lin * lin;
     }
+}
+
+#define GP__KVEC_Q()                                                                                   do {                                                                                                   if (q == 4)                                                                                            gp__kvec_impl(xs, x, ldx, n, q, c, amp, a_lin, k, 4);                                          else                                                                                                   gp__kvec_impl(xs, x, ldx, n, q, c, amp, a_lin, k, 0);                                      } while (0)
+
+static void gp__kvec_generic(const double *xs, const double *x, size_t ldx, size_t n, size_t q,
+                             double c, double amp, double a_lin, double *k)
+{
+    GP__KVEC_Q();
+}
+
+#if GP__HAVE_SIMD
+GP__AVX2 static void gp__kvec_avx2(const double *xs, const double *x, size_t ldx, size_t n,
+                                   size_t q, double c, double amp, double a_lin, double *k)
+{
+    GP__KVEC_Q();
+}
+#endif
+
+void gp_kvec(const double *xs, const double *x, size_t ldx, size_t n, size_t q, double gamma,
+             double amp, double a_lin, double *k)
+{
+    double c = -0.5 * gamma;
+#if GP__HAVE_SIMD
+    if (gp__best() >= GP_ISA_AVX2) {
+        gp__kvec_avx2(xs, x, ldx, n, q, c, amp, a_lin, k);
+        return;
+    }
+#endif
+    gp__kvec_generic(xs, x, ldx, n, q, c, amp, a_lin, k);
 }
 
 void gp_kvec_grad(const double *xs, const double *x, size_t ldx, size_t n, size_t q, double gamma,
