@@ -92,6 +92,8 @@ struct ctl {
     double land_off[3];            /* see step_prepare */
     double lift[3];                /* swing ankle offset at lift-off, decaying */
     double swivel[2];              /* knee swivel of each planted leg (plant_foot) */
+    double plant_ankle[2][2];      /* and its last ankle angles (flex, twist) */
+    int plant_ankle_ok[2];         /* plant_ankle holds this plant's angles */
     double drop;                   /* the root's current lowering (lower_root_to_reach) */
     double plant_pole[2][3];       /* the knee direction plant_foot last used */
     double lift_ankle[2];          /* stance-end ankle angles of the lifting foot */
@@ -306,6 +308,7 @@ void ctl_reset(ctl *c)
     c->lift_pending = 0;
     c->landed = 0;
     c->swivel[0] = c->swivel[1] = 0.0;
+    c->plant_ankle_ok[0] = c->plant_ankle_ok[1] = 0;
     c->lift_leg_valid = 0;
     c->drop = 0.0;
     memset(c->plant_pole, 0, sizeof c->plant_pole);
@@ -636,6 +639,7 @@ static void recover_if_lost(ctl *c)
     c->m.next_T = c->sh->ip.step_time;
     place_next(c);
     flat_foot_at(c->m.pivot, c->h.yaw, c->lock_ankle[stance], c->lock_toe[stance]);
+    c->plant_ankle_ok[stance] = 0;
     c->landed = 0;
     memset(c->corr, 0, sizeof c->corr);
     memset(c->corr_v, 0, sizeof c->corr_v);
@@ -694,6 +698,7 @@ static st_status do_switch(ctl *c, const double last_dof[SKEL_NDOF])
     }
     c->lift_pending = 1;
     c->swivel[st] = 0.0;
+    c->plant_ankle_ok[st] = 0;
     c->lift_ankle[0] = last_dof[ankle_dof(old)];
     c->lift_ankle[1] = last_dof[ankle_dof(old) + 1];
     leg_dofs_get(last_dof, old, c->lift_leg);
@@ -781,6 +786,7 @@ static void rotate_about(const double v[3], const double u[3], double a, double 
 static double plant_try(const ctl *c, const double in[SKEL_NDOF], double dof[SKEL_NDOF], int side,
                         const double target[3], double phi, double used[3])
 {
+    int ad = ankle_dof(side);
     memcpy(dof, in, SKEL_NDOF * sizeof dof[0]);
     const double *a = c->lock_ankle[side], *t = c->lock_toe[side];
     double fw[3] = {t[0] - a[0], 0.0, t[2] - a[2]}, hip[3];
@@ -799,6 +805,12 @@ static double plant_try(const ctl *c, const double in[SKEL_NDOF], double dof[SKE
     }
     memcpy(used, pole, sizeof pole);
     leg_reach(dof, side, target, pole, ctl_leg_buffer);
+    /* The last frame's ankle solution of this plant is a few iterations closer than the
+     * generated pose's ankle. */
+    if (c->plant_ankle_ok[side]) {
+        dof[ad] = c->plant_ankle[side][0];
+        dof[ad + 1] = c->plant_ankle[side][1];
+    }
     leg_point_foot(dof, side, t);
     double an[3], hn[3], tn[3];
     leg_points(dof, side, an, hn, tn);
@@ -821,6 +833,10 @@ static void plant_foot(ctl *c, double dof[SKEL_NDOF], int side, const double tar
     double phi0 = c->swivel[side], h = 0.02, p0[3], p1[3];
     double e0 = plant_try(c, in, dof, side, target, phi0, p0);
     memcpy(c->plant_pole[side], p0, sizeof p0);
+    int ad = ankle_dof(side);
+    c->plant_ankle[side][0] = dof[ad];
+    c->plant_ankle[side][1] = dof[ad + 1];
+    c->plant_ankle_ok[side] = 1;
     if (fabs(e0) < 2e-4)
         return;
     double e1 = plant_try(c, in, d1, side, target, phi0 + h, p1);
@@ -836,6 +852,8 @@ static void plant_foot(ctl *c, double dof[SKEL_NDOF], int side, const double tar
         memcpy(dof, d1, sizeof d1);
         c->swivel[side] = phi;
         memcpy(c->plant_pole[side], p1, sizeof p1);
+        c->plant_ankle[side][0] = dof[ad];
+        c->plant_ankle[side][1] = dof[ad + 1];
     }
 }
 

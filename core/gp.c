@@ -695,7 +695,7 @@ st_status gp_rbf_grad(const double *kinv, const double *t, const double *e, size
                            gx, ldgx, sums);
 }
 
-/* k against every training point, four at a time (the same operations per lane as the scalar
+/* k against every training point, four points per step (the same operations per lane as the scalar
  * tail, so the same bits); Q > 0 fixes the latent dimension at compile time. */
 GP__INLINE void gp__kvec_impl(const double *xs, const double *x, size_t ldx, size_t n, size_t q,
                               double c, double amp, double a_lin, double *k, size_t Q)
@@ -725,7 +725,13 @@ GP__INLINE void gp__kvec_impl(const double *xs, const double *x, size_t ldx, siz
     }
 }
 
-#define GP__KVEC_Q()                                                                                   do {                                                                                                   if (q == 4)                                                                                            gp__kvec_impl(xs, x, ldx, n, q, c, amp, a_lin, k, 4);                                          else                                                                                                   gp__kvec_impl(xs, x, ldx, n, q, c, amp, a_lin, k, 0);                                      } while (0)
+#define GP__KVEC_Q()                                                                               \
+    do {                                                                                           \
+        if (q == 4)                                                                                \
+            gp__kvec_impl(xs, x, ldx, n, q, c, amp, a_lin, k, 4);                                  \
+        else                                                                                       \
+            gp__kvec_impl(xs, x, ldx, n, q, c, amp, a_lin, k, 0);                                  \
+    } while (0)
 
 static void gp__kvec_generic(const double *xs, const double *x, size_t ldx, size_t n, size_t q,
                              double c, double amp, double a_lin, double *k)
