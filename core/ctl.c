@@ -837,7 +837,7 @@ static void plant_foot(ctl *c, double dof[SKEL_NDOF], int side, const double tar
     c->plant_ankle[side][0] = dof[ad];
     c->plant_ankle[side][1] = dof[ad + 1];
     c->plant_ankle_ok[side] = 1;
-    if (fabs(e0) < 2e-4)
+    if (fabs(e0) < 5e-4)
         return;
     double e1 = plant_try(c, in, d1, side, target, phi0 + h, p1);
     double phi = phi0;

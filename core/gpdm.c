@@ -436,6 +436,8 @@ st_status gpdm_latent_for_pose(const gpdm_model *m, const double *y, int iters, 
     size_t i0 = gpdm_nearest_frame(m, y);
     for (size_t c = 0; c < q; c++)
         x[c] = m->x[i0 + c * m->n];
+    if (iters <= 0 && !value)
+        return ST_OK; /* the nearest training latent is all that was asked for */
     double val;
     st_status st = gpdm_ik_value(m, x, y, &val, ws->g, ws);
     if (st != ST_OK)
