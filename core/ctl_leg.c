@@ -59,7 +59,7 @@ double leg_reach(double dof[SKEL_NDOF], int side, const double target[3], const 
     double err = 0.0;
     for (int it = 0; it < 4; it++) {
         skel_pose p;
-        skel_fk_chain(dof, l.toes, &p);
+        skel_fk_chain(dof, l.foot, &p);
         double e[3];
         for (int k = 0; k < 3; k++)
             e[k] = p.pos[l.foot][k] - target[k];
@@ -128,7 +128,7 @@ double leg_point_foot(double dof[SKEL_NDOF], int side, const double toe_target[3
 {
     leg_idx l = leg_of(side);
     skel_pose p;
-    skel_fk_chain(dof, l.toes, &p);
+    skel_fk_chain(dof, l.foot, &p); /* toe_for needs the tibia frame and the ankle */
     double a[2] = {dof[l.ankle], dof[l.ankle + 1]}, toe[3], err = 0.0, lt[9];
     skel_local_rotation(l.toes, dof, lt);
     for (int it = 0; it < 5; it++) {
@@ -195,7 +195,7 @@ void leg_knee_dir(const double dof[SKEL_NDOF], int side, double out[3])
 {
     leg_idx l = leg_of(side);
     skel_pose p;
-    skel_fk_chain(dof, l.toes, &p);
+    skel_fk_chain(dof, l.foot, &p);
     double u[3], k[3], n = 0.0, d = 0.0;
     for (int i = 0; i < 3; i++) {
         u[i] = p.pos[l.foot][i] - p.pos[l.femur][i];
