@@ -8,6 +8,7 @@
 #include <string.h>
 
 #include "ctl.h"
+#include "ctl_leg.h"
 #include "feat.h"
 #include "gpdm.h"
 #include "gpdm_train.h"
@@ -238,11 +239,18 @@ static void stairs_walk(ctl_mode mode)
     if (!c)
         return;
     ctl_frame f;
-    double ymax = 0.0, last_y = 0.0, jump = 0.0;
+    double ymax = 0.0, last_y = 0.0, jump = 0.0, pen = 0.0;
     uint64_t last_step = 0;
     for (int i = 0; i < 36 * 14; i++) {
         CHECK_EQ_INT(ctl_step(c, &f), ST_OK);
         ymax = fmax(ymax, f.foot_current[1]);
+        /* No heel or toe below the tread or floor under it. */
+        for (int side = 0; side < 2; side++) {
+            double an[3], hn[3], tn[3];
+            leg_points(f.dof, side, an, hn, tn);
+            pen = fmax(pen, terrain_height(&t, hn[0], hn[2]) - hn[1]);
+            pen = fmax(pen, terrain_height(&t, tn[0], tn[2]) - tn[1]);
+        }
         if (f.step_index != last_step) {
             jump = fmax(jump, fabs(f.foot_current[1] - last_y));
             last_y = f.foot_current[1];
@@ -250,13 +258,15 @@ static void stairs_walk(ctl_mode mode)
         }
     }
     printf("  stairs (%s): highest pivot %.2f m (landing 0.96), largest tread change per step "
-           "%.2f m, ends at z %.2f y %.2f, %llu pushes, %llu recoveries\n",
+           "%.2f m, ends at z %.2f y %.2f, sole penetration %.1f mm, %llu pushes, %llu "
+           "recoveries\n",
            mode == CTL_MODE_FULL ? "full" : "ipm-only", ymax, jump, f.com[2], f.foot_current[1],
-           (unsigned long long)f.pushed, (unsigned long long)f.recoveries);
+           1000.0 * pen, (unsigned long long)f.pushed, (unsigned long long)f.recoveries);
     CHECK(ymax > 0.95);
     CHECK(jump < 0.17);              /* one tread (0.16) at a time */
     CHECK(f.com[2] > 8.0);           /* past the last step down (z 7.98) */
     CHECK(f.foot_current[1] < 1e-9); /* back on the floor */
+    CHECK(pen < 0.005);              /* M4: at most 5 mm */
     CHECK(f.pushed > 0);
     CHECK(f.recoveries == 0);
     ctl_destroy(c);
