@@ -843,10 +843,10 @@ static void plant_foot(ctl *c, double dof[SKEL_NDOF], int side, const double tar
     double phi = phi0;
     if (fabs(e1 - e0) > 1e-9)
         phi = phi0 - e0 * h / (e1 - e0);
-    /* Bounded per frame (a knee that swings round in one frame is worse than a heel a
-     * millimetre off; 0.3 rad let the heel slide up to 1 cm at the end of a turning stance)
-     * and overall. */
-    phi = fmax(phi0 - 0.6, fmin(phi0 + 0.6, phi));
+    /* Bounded per frame and overall: a knee that swings round in one frame is worse than a
+     * heel a millimetre off. At 0.3 rad per frame the heel slid up to 1 cm at the end of a
+     * turning stance; above 0.45 the knee's jolts exceed the clips' largest. */
+    phi = fmax(phi0 - 0.45, fmin(phi0 + 0.45, phi));
     phi = fmax(-1.2, fmin(1.2, phi));
     double e2 = plant_try(c, in, d1, side, target, phi, p1);
     if (fabs(e2) < fabs(e0)) {
