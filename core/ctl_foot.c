@@ -44,7 +44,8 @@ void foot_place(const terrain *t, const double pivot[3], double dir, double max_
     /* Runs on the line through the planned footstep, from beside the pivot to past the plan. */
     double from[3] = {next[0] - plan * ux, 0.0, next[2] - plan * uz};
     foot_run r[FOOT_MAX_RUNS];
-    int n = (int)((plan + 0.5) / FOOT_DS) + 1;
+    /* Far enough to see a whole tread past the plan or past min_ahead, whichever is further. */
+    int n = (int)((fmax(plan, min_ahead) + 0.5) / FOOT_DS) + 1;
     if (n < 2)
         n = 2;
     if (n > 400)

@@ -1,6 +1,7 @@
 /* test_ctl_foot.c - footsteps on terrain: the floor leaves a footstep alone, a staircase
  * gets one tread per step with the whole sole on it, a level too high is not stepped past,
- * tread lengths ahead are found, and the swept height sees a nosing ahead of the toe. */
+ * tread lengths ahead are found, the swept height sees a nosing ahead of the toe, a footstep
+ * stays ahead of the COM, and the sole segment's ground height. */
 #include <math.h>
 
 #include "ctl_foot.h"
@@ -89,11 +90,45 @@ static void test_shortest_run_and_swept(void)
     CHECK_NEAR(foot_swept_height(&t, far, 0.0), 0.0, 1e-12);
 }
 
+/* A footstep the COM will already have passed is not taken: with min_ahead beyond the
+ * floor's last sole position before the flight, the plan goes up onto the first tread. */
+static void test_min_ahead(void)
+{
+    terrain t;
+    stairs(&t, 2.0, 0.16, 0.29, 6);
+    double pivot[3] = {0.0, 0.0, 1.6};
+    /* A short plan: the floor in front of the riser fits it best. */
+    double n[3] = {0.0, 0.0, 1.75};
+    foot_place(&t, pivot, 0.0, 0.21, 0.1, n);
+    CHECK_NEAR(n[1], 0.0, 1e-12);
+    CHECK(n[2] + FOOT_TOE_AHEAD <= 2.0 + 1e-9);
+    /* The same plan with the COM predicted 0.35 m past the pivot at the switch. */
+    double m[3] = {0.0, 0.0, 1.75};
+    foot_place(&t, pivot, 0.0, 0.21, 0.35 + 0.08, m);
+    CHECK_NEAR(m[1], 0.16, 1e-9);
+    CHECK(m[2] - pivot[2] >= 0.43 - 1e-9);
+    CHECK(sole_level(&t, m, 0.16));
+}
+
+/* The highest ground under a heel-to-toe segment: a nosing between heel and toe counts. */
+static void test_segment_height(void)
+{
+    terrain t;
+    stairs(&t, 1.0, 0.17, 0.28, 6);
+    double heel[3] = {0.0, 0.0, 0.85}, toe[3] = {0.0, 0.0, 1.06};
+    CHECK_NEAR(foot_segment_height(&t, heel, toe), 0.17, 1e-12);
+    double toe2[3] = {0.0, 0.0, 0.99};
+    CHECK_NEAR(foot_segment_height(&t, heel, toe2), 0.0, 1e-12);
+    CHECK_NEAR(foot_segment_height(NULL, heel, toe), 0.0, 1e-12);
+}
+
 int main(void)
 {
     RUN(test_flat_unchanged);
     RUN(test_one_tread_per_step);
     RUN(test_no_step_past_a_wall);
     RUN(test_shortest_run_and_swept);
+    RUN(test_min_ahead);
+    RUN(test_segment_height);
     return test_summary();
 }

@@ -369,6 +369,93 @@ static void test_stairs_schedules(void)
     }
 }
 
+/* ipm_vertical_speed predicts what advancing shows; a push speeds the pass over vertical,
+ * more push more speed, a negative one brakes; it only acts during its duration (sin^2: no
+ * jump in acceleration at its ends) and ipm_switch clears it. */
+static void test_push_and_vertical_speed(void)
+{
+    ipm_params p;
+    ipm m;
+    ipm_params_default(&p);
+    make(&m, &p, p.step_time);
+    double tv, v0 = ipm_vertical_speed(&m, &tv);
+    CHECK(v0 > 0.0 && tv > 0.0 && tv < p.step_time);
+    ipm k = m;
+    for (int guard = 0; guard < 100 && !k.past_vertical; guard++)
+        ipm_advance(&k, 0.01, NULL);
+    double v[3], h[2] = {sin(k.frame_yaw), cos(k.frame_yaw)};
+    ipm_com_velocity(&k, v);
+    /* The prediction runs at twice the sub-step: close, not equal. */
+    CHECK_NEAR(v[0] * h[0] + v[2] * h[1], v0, 2e-3);
+    CHECK_NEAR(k.t_vertical, tv, 2e-3);
+    double last = v0;
+    for (int i = 1; i <= 3; i++) {
+        ipm q = m;
+        ipm_set_push(&q, 4.0 * i, 0.2);
+        double tq, vq = ipm_vertical_speed(&q, &tq);
+        CHECK(vq > last);
+        CHECK(tq < tv);
+        last = vq;
+    }
+    ipm b = m;
+    ipm_set_push(&b, -3.0, 0.2);
+    double vb = ipm_vertical_speed(&b, NULL);
+    CHECK(vb < v0);
+    /* A push that reverses the pendulum: no vertical. */
+    ipm_set_push(&b, -200.0, 0.2);
+    CHECK(ipm_vertical_speed(&b, NULL) < 0.0);
+    /* Zero duration is no push at all: the same bits as the unpushed pendulum. */
+    ipm z = m, u = m;
+    ipm_set_push(&z, 50.0, 0.0);
+    ipm_advance(&z, 0.1, NULL);
+    ipm_advance(&u, 0.1, NULL);
+    CHECK(z.theta == u.theta && z.dtheta == u.dtheta);
+    /* Past the push's duration the dynamics are the unpushed ones again. */
+    ipm a = m;
+    ipm_set_push(&a, 10.0, 0.05);
+    ipm_advance(&a, 0.05, NULL);
+    ipm n0 = m;
+    ipm_advance(&n0, 0.05, NULL);
+    CHECK(a.dtheta > n0.dtheta); /* the push did act while it lasted */
+    ipm c2 = a;
+    c2.push = 0.0;
+    ipm_advance(&a, 0.05, NULL);
+    ipm_advance(&c2, 0.05, NULL);
+    CHECK_NEAR(a.dtheta, c2.dtheta, 1e-12);
+    /* The switch clears it. */
+    ipm s2 = m;
+    ipm_set_push(&s2, 10.0, 0.2);
+    while (s2.t < s2.T)
+        ipm_advance(&s2, s2.T - s2.t, NULL);
+    ipm_switch(&s2, p.step_time);
+    CHECK(s2.push == 0.0);
+}
+
+/* ipm_plan_lateral leaves a level footstep alone and moves a footstep up or down a step only
+ * sideways (along the frame's lateral axis), and only by a bounded amount. */
+static void test_plan_lateral(void)
+{
+    ipm_params p;
+    ipm m;
+    ipm_params_default(&p);
+    make(&m, &p, p.step_time);
+    ipm_plan(&m);
+    double n[3];
+    memcpy(n, m.next, sizeof n);
+    ipm_plan_lateral(&m, n);
+    CHECK(n[0] == m.next[0] && n[1] == m.next[1] && n[2] == m.next[2]);
+    for (int dirn = -1; dirn <= 1; dirn += 2) {
+        double up[3] = {m.next[0], m.pivot[1] + dirn * 0.16, m.next[2]};
+        ipm_plan_lateral(&m, up);
+        double d[2] = {up[0] - m.next[0], up[2] - m.next[2]};
+        double fwd = d[0] * sin(m.dir) + d[1] * cos(m.dir);
+        CHECK_NEAR(fwd, 0.0, 1e-12);
+        CHECK(hypot(d[0], d[1]) < 0.4);
+        CHECK(hypot(d[0], d[1]) > 1e-4); /* a step's height does change its width */
+        CHECK(up[1] == m.pivot[1] + dirn * 0.16);
+    }
+}
+
 /* Same inputs, same bits. */
 static void test_deterministic(void)
 {
@@ -399,6 +486,8 @@ int main(void)
     RUN(test_rotate_keeps_com);
     RUN(test_three_frame_lead);
     RUN(test_stairs_schedules);
+    RUN(test_push_and_vertical_speed);
+    RUN(test_plan_lateral);
     RUN(test_deterministic);
     return test_summary();
 }
