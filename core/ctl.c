@@ -563,7 +563,7 @@ static int govern_speed(ctl *c)
  * viable when the predicted speed at vertical is at least 0.6 x the gait's (at most 1.5 x the
  * data's) and vertical comes in the first 75% of the step. Otherwise an ankle push over the
  * first ctl_push_T of the step (ipm_set_push) makes it so, as gently as will do: smooth in
- * acceleration, unlike a jump in velocity. Counted in c->pushed; returns 1 if it pushed. */
+ * acceleration, unlike a jump in velocity. */
 static int viable(const ipm *m, double lo, double *v)
 {
     double tv;
@@ -571,6 +571,8 @@ static int viable(const ipm *m, double lo, double *v)
     return *v >= lo && tv <= 0.75 * m->T;
 }
 
+/* Pushes the step that just began if it is not viable. Counted in c->pushed; returns 1 if it
+ * pushed. */
 static int keep_viable(ctl *c)
 {
     if (c->m.past_vertical)
