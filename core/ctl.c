@@ -44,6 +44,7 @@ static const double ctl_soft_reach = 0.02;
 static const double ctl_leg_buffer = 0.005;
 static const double ctl_drop_soft = 0.015;   /* m: rounding of the root's reach limit */
 static const double ctl_drop_release = 0.12; /* s: how the root comes back up */
+static const double ctl_drop_rate = 0.3;     /* m/s: how fast it may go down */
 static const double ctl_lift_blend = 0.1;    /* s: a lifting leg's angles join the swing */
 static const double ctl_max_rise = 0.21;     /* m: most a footstep climbs or drops (one stair) */
 static const double ctl_reach_margin = 0.02; /* m: planted legs stay this much short of straight */
@@ -922,12 +923,14 @@ static void lower_root_to_reach(ctl *c, double dof[SKEL_NDOF], int stance, doubl
         double ymax = a[1] + sqrt(reach * reach - dh2);
         drop = fmax(drop, w * soft_pos(hip[1] - ymax, ctl_drop_soft));
     }
-    /* Down at once, up gently: when a constraint goes away (the rear foot lifts off) the
-     * root rises back over ctl_drop_release rather than in one frame, which would snap the
+    /* Down quickly, up gently. Down at most ctl_drop_rate: a landing foot's reach came in
+     * over two frames and dropped the root 1.7 cm at once, which bent the front knee in a
+     * jolt; the planted legs' 2 cm margin absorbs the lag. Up over ctl_drop_release: when a
+     * constraint goes away (the rear foot lifts off), rising in one frame would snap the
      * lifting leg straight. dt = 0 (the switch instant) keeps the last value. */
     if (dt > 0.0) {
         double held = c->drop * exp(-dt / ctl_drop_release);
-        c->drop = fmax(drop, held);
+        c->drop = fmin(fmax(drop, held), c->drop + ctl_drop_rate * dt);
     } else {
         c->drop = fmax(drop, c->drop);
     }
