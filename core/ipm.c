@@ -439,8 +439,9 @@ int ipm_frames_to_vertical(const ipm *m, const heading *turn, double dt, int max
     return -1;
 }
 
-/* Runs a copy of m to the end of its step (no rotation). */
-static void predict(const ipm *m, ipm *k)
+/* Runs a copy of m to the end of its step, or (stop_at_vertical) until it passes vertical,
+ * which it reports with 1; no rotation. */
+static int predict_to(const ipm *m, ipm *k, int stop_at_vertical)
 {
     *k = *m;
     /* Plans need far less than the simulation's accuracy (RK4 error ~ (h/0.3 s)^4): twice the
@@ -449,9 +450,18 @@ static void predict(const ipm *m, ipm *k)
     for (int guard = 0; guard < 8 && k->t < k->T; guard++) {
         ipm_events ev;
         ipm_advance(k, k->T - k->t + 1.0, &ev);
+        if (ev.vertical && stop_at_vertical)
+            return 1;
         if (ev.step_end)
             break;
     }
+    return 0;
+}
+
+/* Runs a copy of m to the end of its step (no rotation). */
+static void predict(const ipm *m, ipm *k)
+{
+    predict_to(m, k, 0);
 }
 
 void ipm_predict_end(const ipm *m, double c[3], double v[3])
@@ -500,6 +510,7 @@ double ipm_plan(ipm *m)
     ipm_com(&k, c);
     ipm_com_velocity(&k, v);
     axes(k.dir, h, n); /* the direction after this step's vertical */
+    m->plan_dir = k.dir;
     const ipm_orbit *o = &m->orbit;
     double vs = v[0] * h[0] + v[2] * h[1];
     double vl = v[0] * n[0] + v[2] * n[1];
@@ -537,25 +548,15 @@ double ipm_vertical_speed(const ipm *m, double *t_vertical)
 {
     if (t_vertical)
         *t_vertical = INFINITY;
-    if (m->past_vertical)
+    ipm k;
+    if (m->past_vertical || !predict_to(m, &k, 1))
         return -1.0;
-    ipm k = *m;
-    k.p.substep = 2.0 * m->p.substep;
-    for (int guard = 0; guard < 8 && k.t < k.T; guard++) {
-        ipm_events ev;
-        ipm_advance(&k, k.T - k.t + 1.0, &ev);
-        if (ev.vertical) {
-            double v[3], h[2], n[2];
-            ipm_com_velocity(&k, v);
-            axes(k.frame_yaw, h, n);
-            if (t_vertical)
-                *t_vertical = k.t;
-            return v[0] * h[0] + v[2] * h[1];
-        }
-        if (ev.step_end)
-            break;
-    }
-    return -1.0;
+    double v[3], h[2], n[2];
+    ipm_com_velocity(&k, v);
+    axes(k.frame_yaw, h, n);
+    if (t_vertical)
+        *t_vertical = k.t;
+    return v[0] * h[0] + v[2] * h[1];
 }
 
 void ipm_set_push(ipm *m, double acc, double duration)
@@ -602,7 +603,7 @@ void ipm_plan_lateral(const ipm *m, double next[3])
     double sg = m->stance == 0 ? 1.0 : -1.0;
     double l0 = lateral_clamp((-sg * m->orbit.dlat0 - phi3 * m->plan_vl) / phi2, sg);
     double h[2], n[2];
-    axes(m->dir, h, n);
+    axes(m->plan_dir, h, n); /* the plan's lateral axis (after a pending turn) */
     next[0] -= (l0 - m->plan_l0) * n[0];
     next[2] -= (l0 - m->plan_l0) * n[1];
 }

@@ -92,6 +92,7 @@ typedef struct ipm {
     double next_T;      /* step duration assumed for the next step when planning */
     double plan_com;    /* ipm_plan's predicted COM at the switch, ahead of the pivot along dir */
     double plan_c[3], plan_vs, plan_vl, plan_x0, plan_l0; /* and the rest of that plan */
+    double plan_dir;                                      /* its travel direction (rad) */
     double push, push_T; /* ankle push: peak angular acceleration (rad/s^2) and duration (s) */
     double push_now;     /* its value over the current sub-step */
     uint64_t steps;      /* support switches so far */

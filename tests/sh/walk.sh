@@ -29,7 +29,8 @@ const need = ["lock.drift_mean_mm", "lock.drift_max_mm", "lock.vert_max_mm", "sk
   "turns.list", "stairs.nosings", "stairs.nosings_passed", "stairs.overhang_max",
   "stairs.com_reversal_max_mm", "stairs.flights", "health.nan", "health.stance_switches",
   "health.step_period_mean_s", "health.step_period_min_s", "health.step_period_max_s",
-  "health.latent_var_max", "health.latent_var_train_max", "health.frames", "health.seconds"];
+  "health.latent_var_max", "health.latent_var_train_max", "health.frames", "health.seconds",
+  "controller.governed", "controller.pushed", "controller.recoveries"];
 const get = (p) => p.split(".").reduce((o, k) => (o == null ? undefined : o[k]), d);
 const missing = need.filter((p) => get(p) === undefined);
 if (missing.length) { console.error("missing:", missing.join(" ")); process.exit(1); }
