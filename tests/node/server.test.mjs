@@ -96,8 +96,19 @@ test('frames: 36 FPS for 5 s, no gaps, t = seq/fps, plausible pose', async () =>
   const start = c.frames.length;
   await sleep(5000);
   const fr = c.frames.slice(start);
-  const span = (fr[fr.length - 1].at - fr[0].at) / 1000;
-  const rate = (fr.length - 1) / span;
+  // The stream's rate is the least-squares slope of arrival time against seq: one frame held
+  // up at either end of the window (a busy test machine) moves a first-to-last estimate by a
+  // whole period, the slope barely. A server that sends fewer frames still shows up here.
+  const n = fr.length, ms = fr.reduce((a, f) => a + f.seq, 0) / n;
+  const mt = fr.reduce((a, f) => a + f.at, 0) / n;
+  let sxy = 0, sxx = 0;
+  for (const f of fr) {
+    sxy += (f.seq - ms) * (f.at - mt);
+    sxx += (f.seq - ms) * (f.seq - ms);
+  }
+  const rate = 1000 / (sxy / sxx);
+  console.log(`# ${n} frames in 5 s, ${rate.toFixed(2)} FPS (slope of arrival time)`);
+  assert.ok(n >= 170, `${n} frames in 5 s`);
   assert.ok(rate >= 35.5 && rate <= 36.5, `rate ${rate.toFixed(2)} FPS`);
   assert.deepEqual(seqGaps(c.frames), [], 'seq gaps');
   assert.equal(c.frames[0].seq, 0);
