@@ -48,6 +48,7 @@ static const double ctl_drop_rate = 0.3;     /* m/s: how fast it may go down */
 static const double ctl_lift_blend = 0.1;    /* s: a lifting leg's angles join the swing */
 static const double ctl_max_rise = 0.21;     /* m: most a footstep climbs or drops (one stair) */
 static const double ctl_reach_margin = 0.02; /* m: planted legs stay this much short of straight */
+static const double ctl_swivel_damp = 0.008; /* m/rad: heel response below which swivel damps */
 static const double ctl_push_T = 0.2;        /* s: an ankle push's duration (keep_viable) */
 static const double ctl_push_max = 30.0;     /* rad/s^2: its largest peak */
 
@@ -843,9 +844,11 @@ static void plant_foot(ctl *c, double dof[SKEL_NDOF], int side, const double tar
     if (fabs(e0) < 5e-4)
         return;
     double e1 = plant_try(c, in, d1, side, target, phi0 + h, p1);
-    double phi = phi0;
-    if (fabs(e1 - e0) > 1e-9)
-        phi = phi0 - e0 * h / (e1 - e0);
+    /* A damped secant step: where the heel hardly answers the swivel (late in the stance the
+     * miss's slope passes through zero), the plain secant step blew up and swung the knee out
+     * by a radian and back within five frames to chase a millimetre. */
+    double a = (e1 - e0) / h;
+    double phi = phi0 - e0 * a / (a * a + ctl_swivel_damp * ctl_swivel_damp);
     /* Bounded per frame and overall: a knee that swings round in one frame is worse than a
      * heel a millimetre off. At 0.3 rad per frame the heel slid up to 1 cm at the end of a
      * turning stance; above 0.45 the knee's jolts exceed the clips' largest. */
