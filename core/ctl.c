@@ -42,15 +42,16 @@ static const double ctl_toe_lead = 0.04;   /* m: and that far past its toe */
 static const double ctl_swing_buffer = 0.001;
 static const double ctl_soft_reach = 0.02;
 static const double ctl_leg_buffer = 0.005;
-static const double ctl_drop_soft = 0.015;   /* m: rounding of the root's reach limit */
-static const double ctl_drop_release = 0.12; /* s: how the root comes back up */
-static const double ctl_drop_rate = 0.3;     /* m/s: how fast it may go down */
-static const double ctl_lift_blend = 0.1;    /* s: a lifting leg's angles join the swing */
-static const double ctl_max_rise = 0.21;     /* m: most a footstep climbs or drops (one stair) */
-static const double ctl_reach_margin = 0.02; /* m: planted legs stay this much short of straight */
-static const double ctl_swivel_damp = 0.008; /* m/rad: heel response below which swivel damps */
-static const double ctl_push_T = 0.2;        /* s: an ankle push's duration (keep_viable) */
-static const double ctl_push_max = 30.0;     /* rad/s^2: its largest peak */
+static const double ctl_drop_soft = 0.015;    /* m: rounding of the root's reach limit */
+static const double ctl_drop_release = 0.12;  /* s: how the root comes back up */
+static const double ctl_drop_rate = 0.3;      /* m/s: how fast it may go down */
+static const double ctl_lift_blend = 0.1;     /* s: a lifting leg's angles join the swing */
+static const double ctl_max_rise = 0.21;      /* m: most a footstep climbs or drops (one stair) */
+static const double ctl_reach_margin = 0.02;  /* m: planted legs stay this much short of straight */
+static const double ctl_swivel_damp = 0.008;  /* m/rad: heel response below which swivel damps */
+static const double ctl_push_T = 0.2;         /* s: an ankle push's duration (keep_viable) */
+static const double ctl_push_max = 30.0;      /* rad/s^2: its largest peak */
+static const double ctl_early_vertical = 0.3; /* of the step: earlier passes vault (keep_viable) */
 
 enum { CTL_NGAIT = 4 };
 
@@ -113,6 +114,7 @@ struct ctl {
     uint64_t governed;   /* switches at which govern_speed acted */
     uint64_t recoveries; /* times recover_if_lost reset the pendulum */
     uint64_t pushed;     /* switches at which keep_viable pushed */
+    uint64_t turn_step;  /* 1 + the step in which the last turn episode began (0: none) */
     double time;
     /* gpdm-only root */
     double gx, gz;
@@ -497,17 +499,21 @@ void ctl_set_terrain(ctl *c, const terrain *terr)
 /* ---- one output frame ----------------------------------------------------------------- */
 
 /* Turn episodes: begin one `lead` frames before the pendulum is vertical when the desired
- * direction differs from the pendulum's. */
+ * direction differs from the pendulum's, at most one per step: the pendulum turns at most
+ * 45 degrees at each vertical, and so does the root. (An episode that spent its budget before
+ * the vertical used to let a second one begin in the same step: 90 degrees of root against
+ * the pendulum's 45 in a reversal.) */
 static void steer(ctl *c, double dt)
 {
     double want = c->m.dir + heading_wrap(c->desired - c->m.dir);
-    if (fabs(want - c->m.dir) < 1e-9 || c->m.past_vertical)
+    if (fabs(want - c->m.dir) < 1e-9 || c->m.past_vertical || c->turn_step == c->m.steps + 1)
         return;
     if (c->h.turning && fabs(c->h.target - want) < 1e-12 && fabs(c->m.pending_dir - want) < 1e-12)
         return; /* this episode is under way */
     int ftv = ipm_frames_to_vertical(&c->m, NULL, dt, c->hp.lead);
     if (ftv >= 0 && ftv <= c->hp.lead) {
         heading_begin_turn(&c->h, want);
+        c->turn_step = c->m.steps + 1;
         ipm_set_pending_dir(&c->m, want);
     }
 }
@@ -566,11 +572,10 @@ static int govern_speed(ctl *c)
  * data's) and vertical comes in the first 75% of the step. Otherwise an ankle push over the
  * first ctl_push_T of the step (ipm_set_push) makes it so, as gently as will do: smooth in
  * acceleration, unlike a jump in velocity. */
-static int viable(const ipm *m, double lo, double *v)
+static int viable(const ipm *m, double lo, double *v, double *tv)
 {
-    double tv;
-    *v = ipm_vertical_speed(m, &tv);
-    return *v >= lo && tv <= 0.75 * m->T;
+    *v = ipm_vertical_speed(m, tv);
+    return *v >= lo && *tv <= 0.75 * m->T;
 }
 
 /* Pushes the step that just began if it is not viable. Counted in c->pushed; returns 1 if it
@@ -585,21 +590,28 @@ static int keep_viable(ctl *c)
     /* A push aims above the bound that triggered it: a step pushed only to the bound ends
      * slow, and the short step planned from it vaults the next pivot (a box top). */
     double aim = 0.8 * c->sh->gait_vvert[c->gait];
-    int slow = !viable(&c->m, lo, &v);
-    if (!slow && v <= hi)
+    double tv, early = ctl_early_vertical * c->m.T;
+    int slow = !viable(&c->m, lo, &v, &tv);
+    /* A step that starts with the COM nearly over its pivot passes vertical early and falls
+     * for the rest of its fixed time: the footstep it needs is past the longest, and the walk
+     * runs away step after step (seen stepping on and off the side of a box). Braked until
+     * vertical comes at least ctl_early_vertical into the step. */
+    int vault = !slow && tv < early;
+    if (!slow && v <= hi && !vault)
         return 0;
     /* Bisection on the push: [a, b] brackets the gentlest one that does. */
     double a = 0.0, b = slow ? ctl_push_max : -ctl_push_max;
     ipm k = c->m;
     for (int it = 0; it < 14; it++) {
-        double mid = 0.5 * (a + b), vm;
+        double mid = 0.5 * (a + b), vm, tm;
         ipm_set_push(&k, mid, ctl_push_T);
         int ok;
         if (slow) {
-            ok = viable(&k, aim, &vm);
+            ok = viable(&k, aim, &vm, &tm);
         } else {
-            vm = ipm_vertical_speed(&k, NULL);
-            ok = vm <= hi; /* a stall (-1) counts: the gentlest brake is far from one */
+            vm = ipm_vertical_speed(&k, &tm);
+            /* a stall (-1) counts: the gentlest brake is far from one */
+            ok = vm < 0.0 || (vm <= hi && (!vault || tm >= early));
         }
         if (ok)
             b = mid;
