@@ -210,6 +210,40 @@ static void test_turn(void)
     ctl_destroy(c);
 }
 
+/* A reversal: the root turns at most 45 degrees in any one step, as the pendulum does at each
+ * vertical, so 180 degrees take four steps (a spent episode once let a second begin within
+ * the same step). */
+static void test_reversal(void)
+{
+    ctl *c = make(CTL_MODE_FULL, NULL);
+    if (!c)
+        return;
+    ctl_frame f;
+    for (int i = 0; i < 36 * 5; i++)
+        ctl_step(c, &f);
+    double start = f.heading, step_start = f.heading, worst = 0.0;
+    uint64_t step = f.step_index, steps_turning = 0;
+    ctl_set_heading(c, start + PI);
+    for (int i = 0; i < 36 * 8; i++) {
+        ctl_step(c, &f);
+        if (f.step_index != step) {
+            if (fabs(f.heading - step_start) > 1e-9)
+                steps_turning++;
+            step = f.step_index;
+            step_start = f.heading;
+        }
+        worst = fmax(worst, fabs(f.heading - step_start));
+    }
+    printf("  reversal: at most %.1f degrees in a step, %llu steps turning, ends at %.1f degrees\n",
+           worst * 180.0 / PI, (unsigned long long)steps_turning,
+           fabs(f.heading - start) * 180.0 / PI);
+    CHECK(worst <= PI / 4.0 + 1e-9);
+    CHECK(steps_turning >= 4);
+    CHECK(fabs(fabs(f.heading - start) - PI) < 1e-3);
+    CHECK(f.recoveries == 0);
+    ctl_destroy(c);
+}
+
 /* Six steps up, a landing, six steps down (data/scripts/stairs.json): in full and ipm-only
  * mode the walk climbs to the landing and back to the floor one tread per step, without the
  * recovery the pendulum needs when a step stalls or vaults (the ankle push keeps it viable). */
@@ -313,6 +347,7 @@ int main(void)
     RUN(test_gpdm_only_straight);
     RUN(test_deterministic);
     RUN(test_turn);
+    RUN(test_reversal);
     RUN(test_stairs_walk);
     gpdm_model_free(model);
     return test_summary();
