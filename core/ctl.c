@@ -52,6 +52,7 @@ static const double ctl_swivel_damp = 0.008;  /* m/rad: heel response below whic
 static const double ctl_push_T = 0.2;         /* s: an ankle push's duration (keep_viable) */
 static const double ctl_push_max = 30.0;      /* rad/s^2: its largest peak */
 static const double ctl_early_vertical = 0.3; /* of the step: earlier passes vault (keep_viable) */
+static const double ctl_behind_foothold = 0.12; /* m: where a braked COM ends (keep_short) */
 
 enum { CTL_NGAIT = 4 };
 
@@ -623,6 +624,50 @@ static int keep_viable(ctl *c)
     return 1;
 }
 
+/* A step whose COM would end past every foothold in reach: on a descent at more than the
+ * stairs gait's speed the next tread's footholds are all closer than where the COM will be at
+ * the switch, the one after is beyond ctl_max_rise, and foot_place could only leave the plan
+ * where it was, two or three treads down, or across a nosing (the walk then vaulted down the
+ * flight and needed a recovery, or stood with its toe in a riser). Braked, as gently as does,
+ * until the COM ends ctl_behind_foothold short of the farthest foothold in reach, or until a
+ * stronger brake would leave the step slower than 0.3x the gait's orbit at vertical; the
+ * footstep is then planned again. Counted in c->pushed. */
+static int keep_short(ctl *c)
+{
+    if (c->m.past_vertical)
+        return 0;
+    const double *p = c->m.pivot, *n = c->m.next;
+    double ux = sin(c->m.dir), uz = cos(c->m.dir);
+    double need = fmax(0.1, c->m.plan_com + 0.08);
+    double step = (n[0] - p[0]) * ux + (n[2] - p[2]) * uz;
+    double heel[3] = {n[0] - FOOT_HEEL_BACK * ux, 0.0, n[2] - FOOT_HEEL_BACK * uz};
+    double toe[3] = {n[0] + FOOT_TOE_AHEAD * ux, 0.0, n[2] + FOOT_TOE_AHEAD * uz};
+    int on_one_level = foot_segment_height(c->terr, heel, toe) <= n[1] + 1e-3;
+    if (fabs(n[1] - p[1]) <= ctl_max_rise + 1e-6 && step >= need - 1e-6 && on_one_level)
+        return 0;
+    double f[3] = {n[0], n[1], n[2]};
+    foot_place(c->terr, p, c->m.dir, ctl_max_rise, 0.0, f);
+    if (fabs(f[1] - p[1]) > ctl_max_rise + 1e-6)
+        return 0;
+    double limit = (f[0] - p[0]) * ux + (f[2] - p[2]) * uz - ctl_behind_foothold;
+    double slowest = 0.3 * c->sh->gait_vvert[c->gait];
+    double a = 0.0, b = -ctl_push_max;
+    ipm k = c->m;
+    for (int it = 0; it < 14; it++) {
+        double mid = 0.5 * (a + b), ce[3], ve[3];
+        ipm_set_push(&k, mid, ctl_push_T);
+        ipm_predict_end(&k, ce, ve);
+        double end = (ce[0] - p[0]) * ux + (ce[2] - p[2]) * uz;
+        if (end <= limit || ipm_vertical_speed(&k, NULL) < slowest)
+            b = mid;
+        else
+            a = mid;
+    }
+    ipm_set_push(&c->m, b, ctl_push_T);
+    c->pushed++;
+    return 1;
+}
+
 /* Last line of defence: a pendulum far off its orbit (COM more than 1.5 m from the pivot or
  * faster than 2.5x the walking speed, which only a numerical or planning failure produces) is
  * put back on the orbit where the COM is, facing the root's heading. The feet are re-locked
@@ -709,6 +754,10 @@ static st_status do_switch(ctl *c, const double last_dof[SKEL_NDOF])
     if (govern_speed(c))
         ipm_predict_end(&c->m, c->end_com, c->end_vel);
     if (keep_viable(c)) {
+        ipm_plan(&c->m);
+        place_next(c);
+    }
+    if (keep_short(c)) {
         ipm_plan(&c->m);
         place_next(c);
     }

@@ -55,7 +55,8 @@ void foot_place(const terrain *t, const double pivot[3], double dir, double max_
      * max_rise above or below the pivot (the foot cannot step past it), long enough for a
      * sole or the last one; the one that holds the planned sole best wins, else the nearest. */
     double sole = FOOT_HEEL_BACK + FOOT_TOE_AHEAD, best_cost = INFINITY;
-    int best = -1;
+    int best = -1, fb = -1;
+    double fb_want = 0.0;
     for (int i = 0; i < nr; i++) {
         if (fabs(r[i].h - pivot[1]) > max_rise)
             break;
@@ -70,8 +71,13 @@ void foot_place(const terrain *t, const double pivot[3], double dir, double max_
             want = lo;
         else if (want > hi)
             want = hi;
-        if (want < min_ahead)
+        if (want < min_ahead) {
+            if (fb < 0 || want > fb_want) {
+                fb = i;
+                fb_want = want;
+            }
             continue;
+        }
         double cost = fabs(want - plan);
         if (cost < best_cost) {
             best_cost = cost;
@@ -79,6 +85,14 @@ void foot_place(const terrain *t, const double pivot[3], double dir, double max_
             next[0] = from[0] + want * ux;
             next[2] = from[2] + want * uz;
         }
+    }
+    if (best < 0 && fb >= 0) {
+        /* Nothing is min_ahead away: the farthest foothold short of it beats a sole across a
+         * nosing or a footstep past max_rise (the controller brakes the step to it). */
+        next[0] = from[0] + fb_want * ux;
+        next[2] = from[2] + fb_want * uz;
+        next[1] = r[fb].h;
+        return;
     }
     if (best < 0) {
         next[1] = terrain_height(t, next[0], next[2]);

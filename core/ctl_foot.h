@@ -18,7 +18,8 @@
  * whole sole, never past a level more than max_rise above or below the stance pivot, so that
  * stairs are taken one tread per step, and at least min_ahead ahead of the pivot (a footstep
  * the COM has already passed at the switch would throw the pendulum forward); a surface
- * shorter than the sole gets it centred. */
+ * shorter than the sole gets it centred. When no surface within max_rise is min_ahead away,
+ * the farthest foothold short of min_ahead (the controller then brakes the step to it). */
 void foot_place(const terrain *t, const double pivot[3], double dir, double max_rise,
                 double min_ahead, double next[3]);
 

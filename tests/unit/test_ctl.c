@@ -247,23 +247,23 @@ static void test_reversal(void)
 /* Six steps up, a landing, six steps down (data/scripts/stairs.json): in full and ipm-only
  * mode the walk climbs to the landing and back to the floor one tread per step, without the
  * recovery the pendulum needs when a step stalls or vaults (the ankle push keeps it viable). */
-static void stairs_walk(ctl_mode mode)
+static void stairs_walk(ctl_mode mode, double offset, double rise, double run)
 {
     terrain t;
     terrain_init_flat(&t);
     terrain_feature up = {0}, down;
     up.kind = TERRAIN_STAIRS;
     up.u.stairs = (terrain_stairs){.x = 0.0,
-                                   .z = 3.0,
+                                   .z = 3.0 + offset,
                                    .heading = 0.0,
-                                   .rise = 0.16,
-                                   .run = 0.29,
+                                   .rise = rise,
+                                   .run = run,
                                    .width = 2.0,
                                    .count = 6,
                                    .down = 0,
                                    .landing = 1.5};
     down = up;
-    down.u.stairs.z = 6.24;
+    down.u.stairs.z = 3.0 + offset + 6 * run + 1.5;
     down.u.stairs.down = 1;
     down.u.stairs.landing = 0.0;
     st_error err;
@@ -275,7 +275,7 @@ static void stairs_walk(ctl_mode mode)
     ctl_frame f;
     double ymax = 0.0, last_y = 0.0, jump = 0.0, pen = 0.0;
     uint64_t last_step = 0;
-    for (int i = 0; i < 36 * 14; i++) {
+    for (int i = 0; i < 36 * 18; i++) {
         CHECK_EQ_INT(ctl_step(c, &f), ST_OK);
         ymax = fmax(ymax, f.foot_current[1]);
         /* No heel or toe below the tread or floor under it. */
@@ -291,14 +291,18 @@ static void stairs_walk(ctl_mode mode)
             last_step = f.step_index;
         }
     }
-    printf("  stairs (%s): highest pivot %.2f m (landing 0.96), largest tread change per step "
-           "%.2f m, ends at z %.2f y %.2f, sole penetration %.1f mm, %llu pushes, %llu "
-           "recoveries\n",
-           mode == CTL_MODE_FULL ? "full" : "ipm-only", ymax, jump, f.com[2], f.foot_current[1],
-           1000.0 * pen, (unsigned long long)f.pushed, (unsigned long long)f.recoveries);
-    CHECK(ymax > 0.95);
-    CHECK(jump < 0.17);              /* one tread (0.16) at a time */
-    CHECK(f.com[2] > 8.0);           /* past the last step down (z 7.98) */
+    double top = 6 * rise, end = 3.0 + offset + 12 * run + 1.5;
+    int quiet = offset != 0.0 || rise != 0.16;
+    if (!quiet || f.recoveries || pen >= 0.005 || ymax < top - 0.01)
+        printf("  stairs (%s, offset %.2f m, rise %.2f, run %.2f): highest pivot %.2f m "
+               "(landing %.2f), largest tread change per step %.2f m, ends at z %.2f y %.2f, "
+               "sole penetration %.1f mm, %llu pushes, %llu recoveries\n",
+               mode == CTL_MODE_FULL ? "full" : "ipm-only", offset, rise, run, ymax, top, jump,
+               f.com[2], f.foot_current[1], 1000.0 * pen, (unsigned long long)f.pushed,
+               (unsigned long long)f.recoveries);
+    CHECK(ymax > top - 0.01);
+    CHECK(jump < rise + 0.01);       /* one tread at a time */
+    CHECK(f.com[2] > end);           /* past the last step down */
     CHECK(f.foot_current[1] < 1e-9); /* back on the floor */
     CHECK(pen < 0.005);              /* M4: at most 5 mm */
     CHECK(f.pushed > 0);
@@ -308,8 +312,23 @@ static void stairs_walk(ctl_mode mode)
 
 static void test_stairs_walk(void)
 {
-    stairs_walk(CTL_MODE_FULL);
-    stairs_walk(CTL_MODE_IPM_ONLY);
+    stairs_walk(CTL_MODE_FULL, 0.0, 0.16, 0.29);
+    stairs_walk(CTL_MODE_IPM_ONLY, 0.0, 0.16, 0.29);
+}
+
+/* The same walk reached at other points of the gait (the staircase moved by a fraction of a
+ * step) and on the issue's other step sizes: before keep_short and foot_place's fallback, the
+ * default model met the stairs targets at 4 of 12 such offsets (tools/stairs_sweep.sh). */
+static void test_stairs_phases(void)
+{
+    static const double cases[][3] = {{0.1, 0.16, 0.29}, {0.2, 0.16, 0.29}, {0.3, 0.16, 0.29},
+                                      {0.4, 0.16, 0.29}, {0.5, 0.16, 0.29}, {0.0, 0.15, 0.28},
+                                      {0.2, 0.15, 0.28}, {0.4, 0.15, 0.28}, {0.0, 0.18, 0.30},
+                                      {0.2, 0.18, 0.30}, {0.4, 0.18, 0.30}};
+    for (size_t k = 0; k < sizeof cases / sizeof cases[0]; k++) {
+        stairs_walk(CTL_MODE_FULL, cases[k][0], cases[k][1], cases[k][2]);
+        stairs_walk(CTL_MODE_IPM_ONLY, cases[k][0], cases[k][1], cases[k][2]);
+    }
 }
 
 static void test_bad_input(void)
@@ -349,6 +368,7 @@ int main(void)
     RUN(test_turn);
     RUN(test_reversal);
     RUN(test_stairs_walk);
+    RUN(test_stairs_phases);
     gpdm_model_free(model);
     return test_summary();
 }

@@ -110,6 +110,22 @@ static void test_min_ahead(void)
     CHECK(sole_level(&t, m, 0.16));
 }
 
+/* Nothing min_ahead away within max_rise (a fast COM on a flight: the next tread's footholds
+ * are too close, the one after too high): the farthest foothold short of min_ahead, whole on
+ * its tread, rather than the plan left across a nosing or two treads up (as before). */
+static void test_min_ahead_fallback(void)
+{
+    terrain t;
+    stairs(&t, 2.0, 0.16, 0.29, 6);
+    double pivot[3] = {0.0, 0.16, 2.10}; /* on the first tread, [2.00, 2.29) */
+    double n[3] = {0.0, 0.16, 2.62};     /* the plan: across the second tread's nosing */
+    foot_place(&t, pivot, 0.0, 0.21, 0.6, n);
+    CHECK_NEAR(n[1], 0.32, 1e-9); /* the second tread, [2.29, 2.58) */
+    CHECK(sole_level(&t, n, 0.32));
+    /* as far along it as the sole fits (the runs are sampled every centimetre) */
+    CHECK(n[2] + FOOT_TOE_AHEAD < 2.58 && n[2] + FOOT_TOE_AHEAD >= 2.58 - 0.03);
+}
+
 /* The highest ground under a heel-to-toe segment: a nosing between heel and toe counts. */
 static void test_segment_height(void)
 {
@@ -129,6 +145,7 @@ int main(void)
     RUN(test_no_step_past_a_wall);
     RUN(test_shortest_run_and_swept);
     RUN(test_min_ahead);
+    RUN(test_min_ahead_fallback);
     RUN(test_segment_height);
     return test_summary();
 }
