@@ -786,15 +786,16 @@ static void rotate_about(const double v[3], const double u[3], double a, double 
 
 /* Solves the planted leg with the knee swivelled by phi about the hip-ankle line; returns the
  * heel's sideways miss from under the locked ankle (m, signed). */
-static double plant_try(const ctl *c, const double in[SKEL_NDOF], double dof[SKEL_NDOF], int side,
-                        const double target[3], double phi, double used[3])
+static double plant_try(const ctl *c, skel_memo *memo, const double in[SKEL_NDOF],
+                        double dof[SKEL_NDOF], int side, const double target[3], double phi,
+                        double used[3])
 {
     int ad = ankle_dof(side);
     memcpy(dof, in, SKEL_NDOF * sizeof dof[0]);
     const double *a = c->lock_ankle[side], *t = c->lock_toe[side];
     double fw[3] = {t[0] - a[0], 0.0, t[2] - a[2]}, hip[3];
     skel_pose p;
-    skel_fk_chain(dof, side == SKEL_LEFT ? SKEL_J_FEMUR_L : SKEL_J_FEMUR_R, &p);
+    skel_memo_fk_chain(memo, dof, side == SKEL_LEFT ? SKEL_J_FEMUR_L : SKEL_J_FEMUR_R, &p);
     memcpy(hip, p.pos[side == SKEL_LEFT ? SKEL_J_FEMUR_L : SKEL_J_FEMUR_R], sizeof hip);
     double u[3] = {target[0] - hip[0], target[1] - hip[1], target[2] - hip[2]};
     double n = sqrt(u[0] * u[0] + u[1] * u[1] + u[2] * u[2]);
@@ -807,16 +808,16 @@ static double plant_try(const ctl *c, const double in[SKEL_NDOF], double dof[SKE
         memcpy(pole, fw, sizeof pole);
     }
     memcpy(used, pole, sizeof pole);
-    leg_reach(dof, side, target, pole, ctl_leg_buffer);
+    leg_reach_m(memo, dof, side, target, pole, ctl_leg_buffer);
     /* The last frame's ankle solution of this plant is a few iterations closer than the
      * generated pose's ankle. */
     if (c->plant_ankle_ok[side]) {
         dof[ad] = c->plant_ankle[side][0];
         dof[ad + 1] = c->plant_ankle[side][1];
     }
-    leg_point_foot(dof, side, t);
+    leg_point_foot_m(memo, dof, side, t);
     double an[3], hn[3], tn[3];
-    leg_points(dof, side, an, hn, tn);
+    leg_points_m(memo, dof, side, an, hn, tn);
     double fl = sqrt(fw[0] * fw[0] + fw[2] * fw[2]);
     if (fl < 1e-9)
         return 0.0;
@@ -834,7 +835,9 @@ static void plant_foot(ctl *c, double dof[SKEL_NDOF], int side, const double tar
     double in[SKEL_NDOF], d1[SKEL_NDOF];
     memcpy(in, dof, sizeof in);
     double phi0 = c->swivel[side], h = 0.02, p0[3], p1[3];
-    double e0 = plant_try(c, in, dof, side, target, phi0, p0);
+    skel_memo memo; /* the three tries share the root's and most joints' sines and cosines */
+    skel_memo_init(&memo);
+    double e0 = plant_try(c, &memo, in, dof, side, target, phi0, p0);
     memcpy(c->plant_pole[side], p0, sizeof p0);
     int ad = ankle_dof(side);
     c->plant_ankle[side][0] = dof[ad];
@@ -842,7 +845,7 @@ static void plant_foot(ctl *c, double dof[SKEL_NDOF], int side, const double tar
     c->plant_ankle_ok[side] = 1;
     if (fabs(e0) < 5e-4)
         return;
-    double e1 = plant_try(c, in, d1, side, target, phi0 + h, p1);
+    double e1 = plant_try(c, &memo, in, d1, side, target, phi0 + h, p1);
     double phi = phi0;
     if (fabs(e1 - e0) > 1e-9)
         phi = phi0 - e0 * h / (e1 - e0);
@@ -851,7 +854,7 @@ static void plant_foot(ctl *c, double dof[SKEL_NDOF], int side, const double tar
      * turning stance; above 0.45 the knee's jolts exceed the clips' largest. */
     phi = fmax(phi0 - 0.45, fmin(phi0 + 0.45, phi));
     phi = fmax(-1.2, fmin(1.2, phi));
-    double e2 = plant_try(c, in, d1, side, target, phi, p1);
+    double e2 = plant_try(c, &memo, in, d1, side, target, phi, p1);
     if (fabs(e2) < fabs(e0)) {
         memcpy(dof, d1, sizeof d1);
         c->swivel[side] = phi;

@@ -6,6 +6,7 @@
 
 #include "ik.h"
 #include "rot3.h"
+#include "skel_memo.h"
 
 typedef struct leg_idx {
     int femur, tibia, foot, toes; /* joints */
@@ -39,27 +40,32 @@ static void transpose(const double a[9], double t[9])
             t[3 * i + j] = a[3 * j + i];
 }
 
-/* Writes joint j's kept DOFs from its new local rotation R, nearest to the current values. */
-static void set_joint_from_rotation(double dof[SKEL_NDOF], int j, const double R[9])
+/* Writes joint j's kept DOFs from its new local rotation R, nearest to the current values;
+ * the memo learns the sines and cosines the conversion computed for them. */
+static void set_joint_from_rotation(skel_memo *m, double dof[SKEL_NDOF], int j, const double R[9])
 {
     const skel_joint_desc *jd = skel_joint(j);
-    double ref[3], ang[3];
+    double ref[3], ang[3], c[3], s[3];
     memcpy(ref, jd->fixed, sizeof ref);
     for (int i = 0; i < jd->ndof; i++)
         ref[skel_dof(jd->first_dof + i)->axis] = dof[jd->first_dof + i];
-    rot3_to_euler(jd->order, R, ref, ang);
-    for (int i = 0; i < jd->ndof; i++)
-        dof[jd->first_dof + i] = ang[skel_dof(jd->first_dof + i)->axis];
+    unsigned known = rot3_to_euler_cs(jd->order, R, ref, ang, c, s);
+    for (int i = 0; i < jd->ndof; i++) {
+        int axis = skel_dof(jd->first_dof + i)->axis;
+        dof[jd->first_dof + i] = ang[axis];
+        if (known & (1u << axis))
+            skel_memo_put(m, j, axis, ang[axis], c[axis], s[axis]);
+    }
 }
 
-double leg_reach(double dof[SKEL_NDOF], int side, const double target[3], const double *pole,
-                 double buffer)
+double leg_reach_m(skel_memo *m, double dof[SKEL_NDOF], int side, const double target[3],
+                   const double *pole, double buffer)
 {
     leg_idx l = leg_of(side);
     double err = 0.0;
     for (int it = 0; it < 4; it++) {
         skel_pose p;
-        skel_fk_chain(dof, l.foot, &p);
+        skel_memo_fk_chain(m, dof, l.foot, &p);
         double e[3];
         for (int k = 0; k < 3; k++)
             e[k] = p.pos[l.foot][k] - target[k];
@@ -79,15 +85,15 @@ double leg_reach(double dof[SKEL_NDOF], int side, const double target[3], const 
         rot3_mul(r.r_knee, tmp, wt);
         transpose(p.rot[SKEL_J_ROOT], pt);
         rot3_mul(pt, wf, loc);
-        set_joint_from_rotation(dof, l.femur, loc);
+        set_joint_from_rotation(m, dof, l.femur, loc);
         /* The hip's kept axes may not reproduce wf exactly: take the knee relative to the
          * femur the angles give. */
         double lf[9], wf2[9];
-        skel_local_rotation(l.femur, dof, lf);
+        skel_memo_local_rotation(m, l.femur, dof, lf);
         rot3_mul(p.rot[SKEL_J_ROOT], lf, wf2);
         transpose(wf2, pt);
         rot3_mul(pt, wt, loc);
-        set_joint_from_rotation(dof, l.tibia, loc);
+        set_joint_from_rotation(m, dof, l.tibia, loc);
         if (!(isfinite(dof[l.hip]) && isfinite(dof[l.hip + 1]) && isfinite(dof[l.hip + 2]) &&
               isfinite(dof[l.knee]))) {
             /* Degenerate geometry (a straight leg pointed at the target): keep the last good
@@ -100,17 +106,25 @@ double leg_reach(double dof[SKEL_NDOF], int side, const double target[3], const 
     return err;
 }
 
+double leg_reach(double dof[SKEL_NDOF], int side, const double target[3], const double *pole,
+                 double buffer)
+{
+    skel_memo m;
+    skel_memo_init(&m);
+    return leg_reach_m(&m, dof, side, target, pole, buffer);
+}
+
 /* Toe point for ankle angles a (flex, twist) given the tibia's world frame and the ankle, and
  * the toes' local rotation lt (which the ankle angles do not change). */
-static void toe_for(double dof[SKEL_NDOF], const leg_idx *l, const skel_pose *p, const double a[2],
-                    const double lt[9], double toe[3])
+static void toe_for(skel_memo *m, double dof[SKEL_NDOF], const leg_idx *l, const skel_pose *p,
+                    const double a[2], const double lt[9], double toe[3])
 {
     double save0 = dof[l->ankle], save1 = dof[l->ankle + 1];
     dof[l->ankle] = a[0];
     dof[l->ankle + 1] = a[1];
     skel_pose q;
     double lf[9], o[3];
-    skel_local_rotation(l->foot, dof, lf);
+    skel_memo_local_rotation(m, l->foot, dof, lf);
     memcpy(q.pos[l->foot], p->pos[l->foot], sizeof q.pos[0]);
     rot3_mul(p->rot[l->tibia], lf, q.rot[l->foot]);
     rot3_apply(q.rot[l->foot], skel_joint(l->toes)->offset, o);
@@ -124,15 +138,15 @@ static void toe_for(double dof[SKEL_NDOF], const leg_idx *l, const skel_pose *p,
     dof[l->ankle + 1] = save1;
 }
 
-double leg_point_foot(double dof[SKEL_NDOF], int side, const double toe_target[3])
+double leg_point_foot_m(skel_memo *m, double dof[SKEL_NDOF], int side, const double toe_target[3])
 {
     leg_idx l = leg_of(side);
     skel_pose p;
-    skel_fk_chain(dof, l.foot, &p); /* toe_for needs the tibia frame and the ankle */
+    skel_memo_fk_chain(m, dof, l.foot, &p); /* toe_for needs the tibia frame and the ankle */
     double a[2] = {dof[l.ankle], dof[l.ankle + 1]}, toe[3], err = 0.0, lt[9];
-    skel_local_rotation(l.toes, dof, lt);
+    skel_memo_local_rotation(m, l.toes, dof, lt);
     for (int it = 0; it < 5; it++) {
-        toe_for(dof, &l, &p, a, lt, toe);
+        toe_for(m, dof, &l, &p, a, lt, toe);
         double r[3], J[3][2];
         for (int k = 0; k < 3; k++)
             r[k] = toe[k] - toe_target[k];
@@ -143,7 +157,7 @@ double leg_point_foot(double dof[SKEL_NDOF], int side, const double toe_target[3
         for (int c = 0; c < 2; c++) {
             double b[2] = {a[0], a[1]}, tb[3];
             b[c] += h;
-            toe_for(dof, &l, &p, b, lt, tb);
+            toe_for(m, dof, &l, &p, b, lt, tb);
             for (int k = 0; k < 3; k++)
                 J[k][c] = (tb[k] - toe[k]) / h;
         }
@@ -168,9 +182,16 @@ double leg_point_foot(double dof[SKEL_NDOF], int side, const double toe_target[3
     }
     a[0] = dof[l.ankle];
     a[1] = dof[l.ankle + 1];
-    toe_for(dof, &l, &p, a, lt, toe);
+    toe_for(m, dof, &l, &p, a, lt, toe);
     double r[3] = {toe[0] - toe_target[0], toe[1] - toe_target[1], toe[2] - toe_target[2]};
     return sqrt(r[0] * r[0] + r[1] * r[1] + r[2] * r[2]);
+}
+
+double leg_point_foot(double dof[SKEL_NDOF], int side, const double toe_target[3])
+{
+    skel_memo m;
+    skel_memo_init(&m);
+    return leg_point_foot_m(&m, dof, side, toe_target);
 }
 
 void leg_foot(const double dof[SKEL_NDOF], int side, double ankle[3], double toe[3])
@@ -179,16 +200,24 @@ void leg_foot(const double dof[SKEL_NDOF], int side, double ankle[3], double toe
     leg_points(dof, side, ankle, heel, toe);
 }
 
-void leg_points(const double dof[SKEL_NDOF], int side, double ankle[3], double heel[3],
-                double toe[3])
+void leg_points_m(skel_memo *m, const double dof[SKEL_NDOF], int side, double ankle[3],
+                  double heel[3], double toe[3])
 {
     skel_pose p;
-    skel_fk_chain(dof, leg_of(side).toes, &p);
+    skel_memo_fk_chain(m, dof, leg_of(side).toes, &p);
     skel_foot f;
     skel_foot_points(&p, side, &f);
     memcpy(ankle, f.ankle, sizeof f.ankle);
     memcpy(heel, f.heel, sizeof f.heel);
     memcpy(toe, f.toe, sizeof f.toe);
+}
+
+void leg_points(const double dof[SKEL_NDOF], int side, double ankle[3], double heel[3],
+                double toe[3])
+{
+    skel_memo m;
+    skel_memo_init(&m);
+    leg_points_m(&m, dof, side, ankle, heel, toe);
 }
 
 void leg_knee_dir(const double dof[SKEL_NDOF], int side, double out[3])

@@ -7,6 +7,7 @@
 #define CORE_CTL_LEG_H
 
 #include "skel.h"
+#include "skel_memo.h"
 
 /* Moves the hip (3 DOFs) and knee (1 DOF) of `side` so that its ankle reaches target (world),
  * with the knee toward pole (world direction; NULL: the knee's bend plane from the pose), by
@@ -21,6 +22,14 @@ double leg_reach(double dof[SKEL_NDOF], int side, const double target[3], const 
  * (skel_foot_points) goes as near as it can to toe_target (world) with the ankle where it is:
  * two-unknown Gauss-Newton on forward kinematics of the foot. Returns the toe error (m). */
 double leg_point_foot(double dof[SKEL_NDOF], int side, const double toe_target[3]);
+
+/* The same three through a caller's memo of sines and cosines (core/skel_memo.h), which
+ * successive calls on related poses share: bit-identical results, fewer sin and cos. */
+double leg_reach_m(skel_memo *m, double dof[SKEL_NDOF], int side, const double target[3],
+                   const double *pole, double buffer);
+double leg_point_foot_m(skel_memo *m, double dof[SKEL_NDOF], int side, const double toe_target[3]);
+void leg_points_m(skel_memo *m, const double dof[SKEL_NDOF], int side, double ankle[3],
+                  double heel[3], double toe[3]);
 
 /* The leg's own DOFs (hip flex, twist, abduction, knee, ankle flex, twist), in that order. */
 enum { LEG_NDOF = 6 };

@@ -9,6 +9,9 @@
  */
 #include "rot3.h"
 
+#include <stdint.h>
+#include <string.h>
+
 int rot3_order_valid(const char *order)
 {
     if (!order)
@@ -18,16 +21,49 @@ int rot3_order_valid(const char *order)
     return c >= 0 && order[3] == '\0' && a != b && b != c && a != c;
 }
 
-void rot3_from_euler(const char *order, const double angles[3], double R[9])
+/* The product for axes known at compile time: the same operations in the same order as the
+ * general loop below (so the same bits), which the compiler unrolls with the elementary
+ * matrices' layout folded in. */
+static inline void from_euler_axes(int a0, int a1, int a2, const double c[3], const double s[3],
+                                   double R[9])
 {
     double E[9];
+    rot3_axis_cs(a0, c[a0], s[a0], R);
+    rot3_axis_cs(a1, c[a1], s[a1], E);
+    rot3_mul(R, E, R);
+    rot3_axis_cs(a2, c[a2], s[a2], E);
+    rot3_mul(R, E, R);
+}
+
+void rot3_from_euler_cs(const char *order, const double c[3], const double s[3], double R[9])
+{
+    /* The skeleton's two orders (core/skel.c) get their own unrolled copies. */
+    if (order[0] == 'Z' && order[1] == 'X' && order[2] == 'Y') {
+        from_euler_axes(2, 0, 1, c, s, R);
+        return;
+    }
+    if (order[0] == 'Y' && order[1] == 'X' && order[2] == 'Z') {
+        from_euler_axes(1, 0, 2, c, s, R);
+        return;
+    }
+    double E[9];
     int ax = rot3_axis_of(order[0]);
-    rot3_axis(ax, angles[ax], R);
+    rot3_axis_cs(ax, c[ax], s[ax], R);
     for (int n = 1; n < 3; n++) {
         ax = rot3_axis_of(order[n]);
-        rot3_axis(ax, angles[ax], E);
+        rot3_axis_cs(ax, c[ax], s[ax], E);
         rot3_mul(R, E, R);
     }
+}
+
+void rot3_from_euler(const char *order, const double angles[3], double R[9])
+{
+    double c[3], s[3];
+    for (int a = 0; a < 3; a++) {
+        c[a] = cos(angles[a]);
+        s[a] = sin(angles[a]);
+    }
+    rot3_from_euler_cs(order, c, s, R);
 }
 
 double rot3_unwrap(double a, double ref)
@@ -36,7 +72,8 @@ double rot3_unwrap(double a, double ref)
     return a - two_pi * nearbyint((a - ref) / two_pi);
 }
 
-static void first_solution(int i, int j, int k, const double R[9], double out[3])
+/* cs: cos a, sin a, cos b, sin b of the first two angles. */
+static void first_solution(int i, int j, int k, const double R[9], double out[3], double cs[4])
 {
     double e = (j == (i + 1) % 3) ? 1.0 : -1.0;
     double sb = e * R[3 * i + k];
@@ -44,8 +81,13 @@ static void first_solution(int i, int j, int k, const double R[9], double out[3]
     double a = atan2(-e * R[3 * j + k], R[3 * k + k]);
     double b = asin(sb);
     double A[9], B[9], M[9];
-    rot3_axis(i, a, A);
-    rot3_axis(j, b, B);
+    double ca = cos(a), sa = sin(a), cb = cos(b), s_b = sin(b);
+    cs[0] = ca;
+    cs[1] = sa;
+    cs[2] = cb;
+    cs[3] = s_b;
+    rot3_axis_cs(i, ca, sa, A);
+    rot3_axis_cs(j, cb, s_b, B);
     rot3_mul(A, B, A);
     /* M = A^T R */
     for (int r = 0; r < 3; r++)
@@ -57,29 +99,58 @@ static void first_solution(int i, int j, int k, const double R[9], double out[3]
     out[k] = atan2(M[3 * k2 + k1], M[3 * k1 + k1]);
 }
 
-void rot3_to_euler(const char *order, const double R[9], const double *ref, double angles[3])
+/* 1 when x and y are the same bits. */
+static int same_bits(double x, double y)
+{
+    uint64_t a, b;
+    memcpy(&a, &x, sizeof a);
+    memcpy(&b, &y, sizeof b);
+    return a == b;
+}
+
+unsigned rot3_to_euler_cs(const char *order, const double R[9], const double *ref, double angles[3],
+                          double c[3], double s[3])
 {
     const double pi = 3.141592653589793238463;
     int i = rot3_axis_of(order[0]), j = rot3_axis_of(order[1]), k = rot3_axis_of(order[2]);
-    double s1[3] = {0.0, 0.0, 0.0};
-    first_solution(i, j, k, R, s1);
-    if (!ref) {
+    double s1[3] = {0.0, 0.0, 0.0}, cs[4];
+    first_solution(i, j, k, R, s1, cs);
+    double a = s1[i], b = s1[j];
+    if (ref) {
+        /* The other solution: (a + pi, pi - b, c + pi). Pick whichever lands nearer ref. */
+        double s2[3] = {0.0, 0.0, 0.0};
+        s2[i] = s1[i] + pi;
+        s2[j] = pi - s1[j];
+        s2[k] = s1[k] + pi;
+        double d1 = 0.0, d2 = 0.0;
+        for (int n = 0; n < 3; n++) {
+            s1[n] = rot3_unwrap(s1[n], ref[n]);
+            s2[n] = rot3_unwrap(s2[n], ref[n]);
+            d1 += (s1[n] - ref[n]) * (s1[n] - ref[n]);
+            d2 += (s2[n] - ref[n]) * (s2[n] - ref[n]);
+        }
+        for (int n = 0; n < 3; n++)
+            angles[n] = d2 < d1 ? s2[n] : s1[n];
+    } else {
         for (int n = 0; n < 3; n++)
             angles[n] = s1[n];
-        return;
     }
-    /* The other solution: (a + pi, pi - b, c + pi). Pick whichever lands nearer ref. */
-    double s2[3] = {0.0, 0.0, 0.0};
-    s2[i] = s1[i] + pi;
-    s2[j] = pi - s1[j];
-    s2[k] = s1[k] + pi;
-    double d1 = 0.0, d2 = 0.0;
-    for (int n = 0; n < 3; n++) {
-        s1[n] = rot3_unwrap(s1[n], ref[n]);
-        s2[n] = rot3_unwrap(s2[n], ref[n]);
-        d1 += (s1[n] - ref[n]) * (s1[n] - ref[n]);
-        d2 += (s2[n] - ref[n]) * (s2[n] - ref[n]);
+    unsigned known = 0;
+    if (same_bits(angles[i], a)) {
+        c[i] = cs[0];
+        s[i] = cs[1];
+        known |= 1u << i;
     }
-    for (int n = 0; n < 3; n++)
-        angles[n] = d2 < d1 ? s2[n] : s1[n];
+    if (same_bits(angles[j], b)) {
+        c[j] = cs[2];
+        s[j] = cs[3];
+        known |= 1u << j;
+    }
+    return known;
+}
+
+void rot3_to_euler(const char *order, const double R[9], const double *ref, double angles[3])
+{
+    double c[3], s[3];
+    rot3_to_euler_cs(order, R, ref, angles, c, s);
 }

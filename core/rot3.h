@@ -10,10 +10,10 @@
 
 #include <math.h>
 
-/* R = the elementary rotation by angle a about axis (0 = x, 1 = y, 2 = z). */
-static inline void rot3_axis(int axis, double a, double R[9])
+/* R = the elementary rotation about axis (0 = x, 1 = y, 2 = z) whose angle has cosine c and
+ * sine s. */
+static inline void rot3_axis_cs(int axis, double c, double s, double R[9])
 {
-    double c = cos(a), s = sin(a);
     int i = (axis + 1) % 3, k = (axis + 2) % 3;
     for (int n = 0; n < 9; n++)
         R[n] = 0.0;
@@ -22,6 +22,12 @@ static inline void rot3_axis(int axis, double a, double R[9])
     R[3 * k + k] = c;
     R[3 * k + i] = s;
     R[3 * i + k] = -s;
+}
+
+/* R = the elementary rotation by angle a about axis (0 = x, 1 = y, 2 = z). */
+static inline void rot3_axis(int axis, double a, double R[9])
+{
+    rot3_axis_cs(axis, cos(a), sin(a), R);
 }
 
 /* C = A B. C may alias A or B. */
@@ -72,11 +78,23 @@ int rot3_order_valid(const char *order);
 /* R = product of the elementary rotations of order, angles indexed by axis. */
 void rot3_from_euler(const char *order, const double angles[3], double R[9]);
 
+/* The same from the angles' cosines c and sines s (indexed by axis): bit-identical to
+ * rot3_from_euler when c[a] = cos(angles[a]) and s[a] = sin(angles[a]), for callers that keep
+ * the sines and cosines of angles they use again (core/skel.h, skel_memo). */
+void rot3_from_euler_cs(const char *order, const double c[3], const double s[3], double R[9]);
+
 /* Euler angles (indexed by axis) of R in the given order. Of the two solutions, and of all
  * their 2*pi shifts, returns the one nearest to ref (indexed by axis) when ref is not NULL,
  * so that angle tracks are continuous; otherwise the one with the middle angle in
  * [-pi/2, pi/2] and the others in (-pi, pi]. Exact up to rounding, also at gimbal lock. */
 void rot3_to_euler(const char *order, const double R[9], const double *ref, double angles[3]);
+
+/* rot3_to_euler that also hands out the cosines and sines it computed on the way: bit a of the
+ * result is set when c[a] and s[a] are cos(angles[a]) and sin(angles[a]), bit-identical to
+ * computing them (the middle and first angles of the first solution, when that is the one
+ * returned unshifted). Entries whose bit is clear are left as they were. */
+unsigned rot3_to_euler_cs(const char *order, const double R[9], const double *ref, double angles[3],
+                          double c[3], double s[3]);
 
 /* The value a + 2*pi*k nearest to ref. */
 double rot3_unwrap(double a, double ref);

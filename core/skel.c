@@ -244,26 +244,30 @@ int skel_dof_index(const char *name)
 
 /* ---- kinematics --------------------------------------------------------- */
 
-void skel_local_rotation(int j, const double dof[SKEL_NDOF], double R[9])
+void skel_joint_angles(int j, const double dof[SKEL_NDOF], double ang[3])
 {
     const skel_joint_desc *jd = &joints[j];
-    double ang[3] = {jd->fixed[0], jd->fixed[1], jd->fixed[2]};
+    for (int a = 0; a < 3; a++)
+        ang[a] = jd->fixed[a];
     for (int i = jd->first_dof; i < jd->first_dof + jd->ndof; i++)
         if (dofs[i].kind == SKEL_ROTATION)
             ang[dofs[i].axis] = dof[i];
-    rot3_from_euler(jd->order, ang, R);
 }
 
-/* World transform of joint j from its parent's (already in out). */
-static void fk_joint(int j, const double dof[SKEL_NDOF], skel_pose *out)
+void skel_local_rotation(int j, const double dof[SKEL_NDOF], double R[9])
+{
+    double ang[3];
+    skel_joint_angles(j, dof, ang);
+    rot3_from_euler(joints[j].order, ang, R);
+}
+
+void skel_fk_joint(int j, const double dof[SKEL_NDOF], const double L[9], skel_pose *out)
 {
     const skel_joint_desc *jd = &joints[j];
-    double L[9];
-    skel_local_rotation(j, dof, L);
     if (jd->parent < 0) {
         for (int k = 0; k < 3; k++)
             out->pos[j][k] = dof[SKEL_ROOT_X + k] + jd->offset[k];
-        memcpy(out->rot[j], L, sizeof L);
+        memcpy(out->rot[j], L, 9 * sizeof L[0]);
         return;
     }
     double o[3];
@@ -271,6 +275,14 @@ static void fk_joint(int j, const double dof[SKEL_NDOF], skel_pose *out)
     for (int k = 0; k < 3; k++)
         out->pos[j][k] = out->pos[jd->parent][k] + o[k];
     rot3_mul(out->rot[jd->parent], L, out->rot[j]);
+}
+
+/* World transform of joint j from its parent's (already in out). */
+static void fk_joint(int j, const double dof[SKEL_NDOF], skel_pose *out)
+{
+    double L[9];
+    skel_local_rotation(j, dof, L);
+    skel_fk_joint(j, dof, L, out);
 }
 
 void skel_fk(const double dof[SKEL_NDOF], skel_pose *out)

@@ -96,6 +96,14 @@ void skel_fk_chain(const double dof[SKEL_NDOF], int j, skel_pose *out);
  * the joint's order, with its DOFs where it has them and its fixed values elsewhere. */
 void skel_local_rotation(int j, const double dof[SKEL_NDOF], double R[9]);
 
+/* The angles (radians, indexed by axis) that skel_local_rotation composes: joint j's DOFs
+ * where it has them, its fixed values elsewhere. */
+void skel_joint_angles(int j, const double dof[SKEL_NDOF], double ang[3]);
+
+/* One step of forward kinematics: joint j's world transform in out from its local rotation L
+ * and its parent's entry in out (for the root, from the frame's root position). */
+void skel_fk_joint(int j, const double dof[SKEL_NDOF], const double L[9], skel_pose *out);
+
 /* World position of joint j's End Site (meaningful for joints with has_end). */
 void skel_end_site(const skel_pose *pose, int j, double out[3]);
 
