@@ -53,7 +53,7 @@ st_status gen_begin(const gpdm_model *m, gpdm_ws *ws, const double start[FEAT_DI
     out->forced = 1;
     out->k = 0;
     out->seed_frame = gpdm_nearest_frame(m, start);
-    st_status st = gpdm_latent_for_pose(m, start, 0, out->x[0], NULL, ws);
+    st_status st = gpdm_latent_from_frame(m, out->seed_frame, start, 0, out->x[0], NULL, ws);
     if (st != ST_OK)
         return st;
     double xn[4];

@@ -378,18 +378,31 @@ st_status gpdm_ik_value(const gpdm_model *m, const double *x, const double *y, d
 
 size_t gpdm_nearest_frame(const gpdm_model *m, const double *y)
 {
+    /* Frames in blocks, features in the inner loop over a block: y is stored by feature
+     * (column-major), so this reads it in order instead of one cache line per term. Each
+     * frame's sum still adds its features in order, so the result is the frame-by-frame
+     * loop's, bit for bit (ties go to the first frame, as before). */
+    enum { BLOCK = 64 };
+    double s[BLOCK];
     size_t best = 0;
     double best_d = INFINITY;
-    for (size_t i = 0; i < m->n; i++) {
-        double s = 0.0;
+    for (size_t i0 = 0; i0 < m->n; i0 += BLOCK) {
+        size_t nb = m->n - i0 < BLOCK ? m->n - i0 : BLOCK;
+        for (size_t b = 0; b < nb; b++)
+            s[b] = 0.0;
         for (size_t k = 0; k < m->d; k++) {
-            double r = (y[k] - m->y_mean[k] - m->y[i + k * m->n]) * m->w[k];
-            s += r * r;
+            const double *col = m->y + i0 + k * m->n;
+            double yk = y[k] - m->y_mean[k], wk = m->w[k];
+            for (size_t b = 0; b < nb; b++) {
+                double r = (yk - col[b]) * wk;
+                s[b] += r * r;
+            }
         }
-        if (s < best_d) {
-            best_d = s;
-            best = i;
-        }
+        for (size_t b = 0; b < nb; b++)
+            if (s[b] < best_d) {
+                best_d = s[b];
+                best = i0 + b;
+            }
     }
     return best;
 }
@@ -432,8 +445,15 @@ st_status gpdm_latent_for_pose(const gpdm_model *m, const double *y, int iters, 
 {
     if (!gpdm__ws_fits(m, ws))
         return ST_EINVAL;
+    return gpdm_latent_from_frame(m, gpdm_nearest_frame(m, y), y, iters, x, value, ws);
+}
+
+st_status gpdm_latent_from_frame(const gpdm_model *m, size_t i0, const double *y, int iters,
+                                 double *x, double *value, gpdm_ws *ws)
+{
+    if (!gpdm__ws_fits(m, ws) || i0 >= m->n)
+        return ST_EINVAL;
     size_t q = m->q, d = m->d;
-    size_t i0 = gpdm_nearest_frame(m, y);
     for (size_t c = 0; c < q; c++)
         x[c] = m->x[i0 + c * m->n];
     if (iters <= 0 && !value)

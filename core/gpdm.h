@@ -119,4 +119,9 @@ size_t gpdm_nearest_frame(const gpdm_model *m, const double *y);
 st_status gpdm_latent_for_pose(const gpdm_model *m, const double *y, int iters, double *x,
                                double *value, gpdm_ws *ws);
 
+/* The same, starting from training frame i0 (0 <= i0 < n), which the caller already knows is
+ * gpdm_nearest_frame(m, y): saves the second search. */
+st_status gpdm_latent_from_frame(const gpdm_model *m, size_t i0, const double *y, int iters,
+                                 double *x, double *value, gpdm_ws *ws);
+
 #endif

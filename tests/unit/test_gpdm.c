@@ -452,10 +452,68 @@ static void test_style_ik_oracle(void)
         gpdm_ik_value(m, xi, yi, &v0, NULL, ws);
         CHECK_EQ_INT(gpdm_latent_for_pose(m, yi, 5, xl, &v1, ws), ST_OK);
         CHECK(v1 <= v0);
+        double xf[2], vf;
+        CHECK_EQ_INT(gpdm_latent_from_frame(m, (size_t)i, yi, 5, xf, &vf, ws), ST_OK);
+        CHECK(memcmp(xf, xl, sizeof xf) == 0 && vf == v1);
+        CHECK_EQ_INT(gpdm_latent_from_frame(m, TINY_N, yi, 0, xf, NULL, ws), ST_EINVAL);
         CHECK(hypot(xl[0] - xi[0], xl[1] - xi[1]) < 0.5);
     }
     gpdm_ws_free(ws);
     gpdm_model_free(m);
+}
+
+/* The frame-by-frame search the blocked gpdm_nearest_frame must reproduce bit for bit. */
+static size_t nearest_reference(const gpdm_model *m, const double *y)
+{
+    size_t best = 0;
+    double best_d = INFINITY;
+    for (size_t i = 0; i < m->n; i++) {
+        double s = 0.0;
+        for (size_t k = 0; k < m->d; k++) {
+            double r = (y[k] - m->y_mean[k] - m->y[i + k * m->n]) * m->w[k];
+            s += r * r;
+        }
+        if (s < best_d) {
+            best_d = s;
+            best = i;
+        }
+    }
+    return best;
+}
+
+static void test_nearest_frame_blocks(void)
+{
+    enum { N = 150, D = 7 }; /* more than two blocks of 64, the last one partial */
+    double y[N * D], w[D], mean[D], q[D];
+    gpdm_model m;
+    memset(&m, 0, sizeof m);
+    m.n = N;
+    m.d = D;
+    m.y = y;
+    m.w = w;
+    m.y_mean = mean;
+    unsigned s = 12345u;
+    for (int k = 0; k < D; k++) {
+        w[k] = 0.5 + 0.1 * k;
+        mean[k] = 0.01 * k;
+    }
+    for (int i = 0; i < N * D; i++) {
+        s = s * 1103515245u + 12345u;
+        y[i] = (double)(s >> 8) / 16777216.0 - 0.5;
+    }
+    for (int k = 0; k < D; k++) /* a duplicate frame across blocks: the first one wins */
+        y[140 + k * N] = y[3 + k * N];
+    for (int trial = 0; trial < 200; trial++) {
+        for (int k = 0; k < D; k++) {
+            s = s * 1103515245u + 12345u;
+            q[k] = trial % 4 == 0 ? y[(trial % N) + k * N] + mean[k]
+                                  : (double)(s >> 8) / 16777216.0 - 0.5;
+        }
+        CHECK_EQ_INT((int)gpdm_nearest_frame(&m, q), (int)nearest_reference(&m, q));
+    }
+    for (int k = 0; k < D; k++)
+        q[k] = y[140 + k * N] + mean[k];
+    CHECK_EQ_INT((int)gpdm_nearest_frame(&m, q), 3);
 }
 
 static void test_pca_init(void)
@@ -587,6 +645,7 @@ int main(void)
     RUN(test_bad_data_rejected);
     RUN(test_prediction_oracle);
     RUN(test_style_ik_oracle);
+    RUN(test_nearest_frame_blocks);
     RUN(test_pca_init);
     RUN(test_train_tiny);
     return test_summary();
