@@ -763,11 +763,11 @@ static void step_prepare(ctl *c)
 
 /* A knee direction between the pose's own (w = 0) and the locked foot's forward direction
  * (w = 1): blending it at landing and lift-off keeps the knee from flipping in one frame. */
-static void blend_pole(const double dof[SKEL_NDOF], int side, const double fw[3], double w,
-                       double pole[3])
+static void blend_pole(skel_memo *memo, const double dof[SKEL_NDOF], int side, const double fw[3],
+                       double w, double pole[3])
 {
     double nat[3];
-    leg_knee_dir(dof, side, nat);
+    leg_knee_dir_m(memo, dof, side, nat);
     double nn = sqrt(nat[0] * nat[0] + nat[1] * nat[1] + nat[2] * nat[2]);
     double nf = sqrt(fw[0] * fw[0] + fw[1] * fw[1] + fw[2] * fw[2]);
     for (int k = 0; k < 3; k++)
@@ -830,14 +830,13 @@ static double plant_try(const ctl *c, skel_memo *memo, const double in[SKEL_NDOF
  * and toe alone leave the foot free to roll, which walks its sole sideways. The knee starts
  * along the locked foot, so that when the root turns over a planted foot the leg twists at
  * the hip rather than asking the ankle for more twist than it has. */
-static void plant_foot(ctl *c, double dof[SKEL_NDOF], int side, const double target[3])
+static void plant_foot(ctl *c, skel_memo *memo, double dof[SKEL_NDOF], int side,
+                       const double target[3])
 {
     double in[SKEL_NDOF], d1[SKEL_NDOF];
     memcpy(in, dof, sizeof in);
     double phi0 = c->swivel[side], h = 0.02, p0[3], p1[3];
-    skel_memo memo; /* the three tries share the root's and most joints' sines and cosines */
-    skel_memo_init(&memo);
-    double e0 = plant_try(c, &memo, in, dof, side, target, phi0, p0);
+    double e0 = plant_try(c, memo, in, dof, side, target, phi0, p0);
     memcpy(c->plant_pole[side], p0, sizeof p0);
     int ad = ankle_dof(side);
     c->plant_ankle[side][0] = dof[ad];
@@ -845,7 +844,7 @@ static void plant_foot(ctl *c, double dof[SKEL_NDOF], int side, const double tar
     c->plant_ankle_ok[side] = 1;
     if (fabs(e0) < 5e-4)
         return;
-    double e1 = plant_try(c, &memo, in, d1, side, target, phi0 + h, p1);
+    double e1 = plant_try(c, memo, in, d1, side, target, phi0 + h, p1);
     double phi = phi0;
     if (fabs(e1 - e0) > 1e-9)
         phi = phi0 - e0 * h / (e1 - e0);
@@ -854,7 +853,7 @@ static void plant_foot(ctl *c, double dof[SKEL_NDOF], int side, const double tar
      * turning stance; above 0.45 the knee's jolts exceed the clips' largest. */
     phi = fmax(phi0 - 0.45, fmin(phi0 + 0.45, phi));
     phi = fmax(-1.2, fmin(1.2, phi));
-    double e2 = plant_try(c, &memo, in, d1, side, target, phi, p1);
+    double e2 = plant_try(c, memo, in, d1, side, target, phi, p1);
     if (fabs(e2) < fabs(e0)) {
         memcpy(dof, d1, sizeof d1);
         c->swivel[side] = phi;
@@ -867,11 +866,11 @@ static void plant_foot(ctl *c, double dof[SKEL_NDOF], int side, const double tar
 /* A swing target beyond the leg's reach would straighten the knee against the IK's limit
  * and hold it there (a jolt in the knee, and a stiff leg until landing): pull it in along the
  * hip-target line so that the reach saturates smoothly over the last ctl_soft_reach. */
-static void soften_reach(const double dof[SKEL_NDOF], int side, double target[3])
+static void soften_reach(skel_memo *memo, const double dof[SKEL_NDOF], int side, double target[3])
 {
     skel_pose p;
     int femur = side == SKEL_LEFT ? SKEL_J_FEMUR_L : SKEL_J_FEMUR_R;
-    skel_fk_chain(dof, femur, &p);
+    skel_memo_fk_chain(memo, dof, femur, &p);
     const double *hip = p.pos[femur];
     double v[3] = {target[0] - hip[0], target[1] - hip[1], target[2] - hip[2]};
     double d = sqrt(v[0] * v[0] + v[1] * v[1] + v[2] * v[2]);
@@ -899,11 +898,12 @@ static double soft_pos(double x, double w)
  * height (double support at the end of a long step, a lower tread), the root goes down just
  * enough for the leg to reach it, minus the IK buffer. Feet checked: the stance foot, and the
  * swing foot once it has landed. */
-static void lower_root_to_reach(ctl *c, double dof[SKEL_NDOF], int stance, double dt)
+static void lower_root_to_reach(ctl *c, skel_memo *memo, double dof[SKEL_NDOF], int stance,
+                                double dt)
 {
     skel_pose p;
-    skel_fk_chain(dof, SKEL_J_FEMUR_L, &p);
-    skel_fk_chain(dof, SKEL_J_FEMUR_R, &p);
+    skel_memo_fk_chain(memo, dof, SKEL_J_FEMUR_L, &p);
+    skel_memo_fk_chain(memo, dof, SKEL_J_FEMUR_R, &p);
     /* A margin short of straight: a straight leg has no bend plane to steer the foot with. */
     double reach = skel_thigh_length() + skel_shin_length() - ctl_reach_margin, drop = 0.0;
     /* The landing foot's reach counts in as it settles, not all at once. */
@@ -948,6 +948,10 @@ static void synthesize(ctl *c, double dt, ctl_frame *out)
     int stance = c->step.stance, sw = 1 - stance;
     double u = c->m.t * c->sh->model_fps, f[FEAT_DIM];
     double *dof = out->dof;
+    /* One memo of sines, cosines and joint rotations for all the leg kinematics of the frame
+     * (core/skel_memo.h): the same results, without recomputing what did not change. */
+    skel_memo memo;
+    skel_memo_init(&memo);
     if (c->cfg.mode == CTL_MODE_IPM_ONLY) {
         memcpy(f, c->sh->start_feat, sizeof f);
     } else {
@@ -959,15 +963,15 @@ static void synthesize(ctl *c, double dt, ctl_frame *out)
     dof[SKEL_ROOT_Y] = com[1];
     /* Stance foot: planted flat on its lock (a heel-off was tried and made drift and
      * floating much worse; see docs/controller.md). */
-    lower_root_to_reach(c, dof, stance, dt);
+    lower_root_to_reach(c, &memo, dof, stance, dt);
     /* The knee points along the locked foot: when the root turns over a planted foot, the leg
      * twists at the hip with it instead of asking the ankle for more twist than it has. */
-    plant_foot(c, dof, stance, c->lock_ankle[stance]);
+    plant_foot(c, &memo, dof, stance, c->lock_ankle[stance]);
     double pole_sw[3];
 
     /* Swing foot. */
     double a_nat[3], toe_nat[3], target[3];
-    leg_foot(dof, sw, a_nat, toe_nat);
+    leg_foot_m(&memo, dof, sw, a_nat, toe_nat);
     double ah = skel_ankle_height(), margin = 0.0;
     int land = c->step.land > 0 ? c->step.land : 1;
     if (c->lift_pending) {
@@ -1027,23 +1031,23 @@ static void synthesize(ctl *c, double dt, ctl_frame *out)
         target[1] = (1.0 - w) * c->land_y0 + w * c->lock_ankle[sw][1];
         double fw[3] = {c->lock_toe[sw][0] - c->lock_ankle[sw][0], 0.0,
                         c->lock_toe[sw][2] - c->lock_ankle[sw][2]};
-        blend_pole(dof, sw, fw, w, pole_sw);
-        leg_reach(dof, sw, target, pole_sw, ctl_leg_buffer);
+        blend_pole(&memo, dof, sw, fw, w, pole_sw);
+        leg_reach_m(&memo, dof, sw, target, pole_sw, ctl_leg_buffer);
         double natural[2] = {dof[ankle_dof(sw)], dof[ankle_dof(sw) + 1]};
-        leg_point_foot(dof, sw, c->lock_toe[sw]);
+        leg_point_foot_m(&memo, dof, sw, c->lock_toe[sw]);
         for (int k = 0; k < 2; k++)
             dof[ankle_dof(sw) + k] = (1.0 - w) * natural[k] + w * dof[ankle_dof(sw) + k];
         out->contact[sw] = w >= 1.0; /* planted once it has settled flat */
     } else {
-        blend_pole(dof, sw, c->plant_pole[sw], wl, pole_sw);
+        blend_pole(&memo, dof, sw, c->plant_pole[sw], wl, pole_sw);
         double reach_to[3];
         memcpy(reach_to, target, sizeof reach_to);
-        soften_reach(dof, sw, reach_to);
-        leg_reach(dof, sw, reach_to, pole_sw, ctl_swing_buffer);
+        soften_reach(&memo, dof, sw, reach_to);
+        leg_reach_m(&memo, dof, sw, reach_to, pole_sw, ctl_swing_buffer);
         if (c->cfg.mode == CTL_MODE_IPM_ONLY) {
             double tt[3] = {target[0] + foot_toe_reach() * sin(c->h.yaw), target[1] - ah,
                             target[2] + foot_toe_reach() * cos(c->h.yaw)};
-            leg_point_foot(dof, sw, tt);
+            leg_point_foot_m(&memo, dof, sw, tt);
         } else {
             /* Ease the ankle out of its flat stance angles after lift-off. */
             for (int k = 0; k < 2; k++)
@@ -1069,7 +1073,7 @@ static void synthesize(ctl *c, double dt, ctl_frame *out)
      * The lift moves the shin, which pitches the foot: a few passes. */
     for (int pass = 0; pass < 3; pass++) {
         double an[3], hn[3], tn[3];
-        leg_points(dof, sw, an, hn, tn);
+        leg_points_m(&memo, dof, sw, an, hn, tn);
         double pen = fmax(ground(c, hn[0], hn[2]) - hn[1], ground(c, tn[0], tn[2]) - tn[1]);
         if (!c->landed && margin > 0.0) {
             /* A little past the toe too: a toe rising close to a riser passes near its
@@ -1083,8 +1087,8 @@ static void synthesize(ctl *c, double dt, ctl_frame *out)
             double lifted[3] = {an[0], an[1] + pen, an[2]},
                    dk[2] = {dof[ankle_dof(sw)], dof[ankle_dof(sw) + 1]};
             double pl[3];
-            blend_pole(dof, sw, c->plant_pole[sw], 0.0, pl);
-            leg_reach(dof, sw, lifted, pl, ctl_leg_buffer);
+            blend_pole(&memo, dof, sw, c->plant_pole[sw], 0.0, pl);
+            leg_reach_m(&memo, dof, sw, lifted, pl, ctl_leg_buffer);
             dof[ankle_dof(sw)] = dk[0];
             dof[ankle_dof(sw) + 1] = dk[1];
         }

@@ -194,6 +194,12 @@ double leg_point_foot(double dof[SKEL_NDOF], int side, const double toe_target[3
     return leg_point_foot_m(&m, dof, side, toe_target);
 }
 
+void leg_foot_m(skel_memo *m, const double dof[SKEL_NDOF], int side, double ankle[3], double toe[3])
+{
+    double heel[3];
+    leg_points_m(m, dof, side, ankle, heel, toe);
+}
+
 void leg_foot(const double dof[SKEL_NDOF], int side, double ankle[3], double toe[3])
 {
     double heel[3];
@@ -222,9 +228,16 @@ void leg_points(const double dof[SKEL_NDOF], int side, double ankle[3], double h
 
 void leg_knee_dir(const double dof[SKEL_NDOF], int side, double out[3])
 {
+    skel_memo m;
+    skel_memo_init(&m);
+    leg_knee_dir_m(&m, dof, side, out);
+}
+
+void leg_knee_dir_m(skel_memo *m, const double dof[SKEL_NDOF], int side, double out[3])
+{
     leg_idx l = leg_of(side);
     skel_pose p;
-    skel_fk_chain(dof, l.foot, &p);
+    skel_memo_fk_chain(m, dof, l.foot, &p);
     double u[3], k[3], n = 0.0, d = 0.0;
     for (int i = 0; i < 3; i++) {
         u[i] = p.pos[l.foot][i] - p.pos[l.femur][i];

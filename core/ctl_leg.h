@@ -23,13 +23,16 @@ double leg_reach(double dof[SKEL_NDOF], int side, const double target[3], const 
  * two-unknown Gauss-Newton on forward kinematics of the foot. Returns the toe error (m). */
 double leg_point_foot(double dof[SKEL_NDOF], int side, const double toe_target[3]);
 
-/* The same three through a caller's memo of sines and cosines (core/skel_memo.h), which
+/* The same through a caller's memo of sines and cosines (core/skel_memo.h), which
  * successive calls on related poses share: bit-identical results, fewer sin and cos. */
 double leg_reach_m(skel_memo *m, double dof[SKEL_NDOF], int side, const double target[3],
                    const double *pole, double buffer);
 double leg_point_foot_m(skel_memo *m, double dof[SKEL_NDOF], int side, const double toe_target[3]);
 void leg_points_m(skel_memo *m, const double dof[SKEL_NDOF], int side, double ankle[3],
                   double heel[3], double toe[3]);
+void leg_foot_m(skel_memo *m, const double dof[SKEL_NDOF], int side, double ankle[3],
+                double toe[3]);
+void leg_knee_dir_m(skel_memo *m, const double dof[SKEL_NDOF], int side, double out[3]);
 
 /* The leg's own DOFs (hip flex, twist, abduction, knee, ankle flex, twist), in that order. */
 enum { LEG_NDOF = 6 };

@@ -25,7 +25,18 @@ static int find(const skel_memo *m, int j, int axis, uint64_t bits)
     return -1;
 }
 
-static void insert(skel_memo *m, int j, int axis, uint64_t bits, double c, double s)
+/* cos a and sin a as one sincos call: kept out of line, because where the compiler copies the
+ * miss path into several branches it emits separate cos and sin calls (same values, 1.6x the
+ * time). */
+__attribute__((noinline)) static void cos_sin(double a, double cs[2])
+{
+    double c = cos(a), s = sin(a);
+    cs[0] = c;
+    cs[1] = s;
+}
+
+/* Stores (c, s) for angle bits in the next entry of joint j's axis; returns the entry. */
+static int insert(skel_memo *m, int j, int axis, uint64_t bits, double c, double s)
 {
     int w = m->next[j][axis], n = m->used[j][axis];
     m->key[j][axis][w] = bits;
@@ -34,6 +45,7 @@ static void insert(skel_memo *m, int j, int axis, uint64_t bits, double c, doubl
     m->next[j][axis] = (unsigned char)((w + 1) % SKEL_MEMO_WAYS);
     if (n < SKEL_MEMO_WAYS)
         m->used[j][axis] = (unsigned char)(n + 1);
+    return w;
 }
 
 void skel_memo_cos_sin(skel_memo *m, int j, int axis, double a, double *c, double *s)
@@ -41,14 +53,13 @@ void skel_memo_cos_sin(skel_memo *m, int j, int axis, double a, double *c, doubl
     uint64_t bits;
     memcpy(&bits, &a, sizeof bits);
     int w = find(m, j, axis, bits);
-    if (w >= 0) {
-        *c = m->c[j][axis][w];
-        *s = m->s[j][axis][w];
-        return;
+    if (w < 0) {
+        double cs[2];
+        cos_sin(a, cs);
+        w = insert(m, j, axis, bits, cs[0], cs[1]);
     }
-    *c = cos(a);
-    *s = sin(a);
-    insert(m, j, axis, bits, *c, *s);
+    *c = m->c[j][axis][w];
+    *s = m->s[j][axis][w];
 }
 
 void skel_memo_put(skel_memo *m, int j, int axis, double a, double c, double s)
@@ -56,7 +67,7 @@ void skel_memo_put(skel_memo *m, int j, int axis, double a, double c, double s)
     uint64_t bits;
     memcpy(&bits, &a, sizeof bits);
     if (find(m, j, axis, bits) < 0)
-        insert(m, j, axis, bits, c, s);
+        (void)insert(m, j, axis, bits, c, s);
 }
 
 void skel_memo_local_rotation(skel_memo *m, int j, const double dof[SKEL_NDOF], double R[9])
