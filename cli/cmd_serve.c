@@ -8,6 +8,7 @@
 
 #include "commands.h"
 #include "gpdm.h"
+#include "mat.h"
 #include "modelio.h"
 #include "srv.h"
 
@@ -252,6 +253,10 @@ int cmd_serve(int argc, char **argv)
     else
         cfg.mode = CTL_MODE_GPDM_ONLY;
 
+    /* One BLAS thread per call, as in walk's tests, bench and train: the simulation workers
+     * are the server's parallelism, and OpenBLAS's own pool would only add a thread that
+     * competes with them (load.sh and the tests set OPENBLAS_NUM_THREADS=1 for the same). */
+    mat_blas_set_threads(1);
     st_error err = {0, ""};
     int rc = 0;
     if (srv_config_check(&cfg, &err) != ST_OK) {
