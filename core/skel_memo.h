@@ -4,10 +4,11 @@
  * a few angles: the root, the fixed axes and most joints keep theirs. A memo keeps, for every
  * joint, the local rotations of the last SKEL_MEMO_WAYS angle triples it saw, and for every
  * joint axis the cosine and sine of its last SKEL_MEMO_WAYS angles (compared bit for bit), so
- * only changed angles cost a sin and cos and only changed joints a matrix product. Results are bit-identical to skel_fk_chain
- * and skel_local_rotation: the same sin and cos of the same numbers, multiplied in the same
- * order (rot3_from_euler_cs). Caller-owned plain data, no allocation; any memo may serve any
- * pose (an entry is a pure function of its angle), so it never needs clearing after init.
+ * only changed angles cost a sin and cos and only changed joints a matrix product. Results are
+ * bit-identical to skel_fk_chain and skel_local_rotation: the same sin and cos of the same numbers,
+ * multiplied in the same order (rot3_from_euler_cs). Caller-owned plain data, no allocation; any
+ * memo may serve any pose (an entry is a pure function of its angle), so it never needs clearing
+ * after init.
  */
 #ifndef CORE_SKEL_MEMO_H
 #define CORE_SKEL_MEMO_H
