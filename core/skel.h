@@ -80,6 +80,7 @@ typedef struct skel_pose {
     double rot[SKEL_NJOINTS][9];
 } skel_pose;
 
+/* Each table is one array: skel_dof(0)[i] is skel_dof(i), skel_joint(0)[j] is skel_joint(j). */
 const skel_dof_desc *skel_dof(int i);     /* 0 <= i < SKEL_NDOF, else NULL */
 const skel_joint_desc *skel_joint(int j); /* 0 <= j < SKEL_NJOINTS, else NULL */
 int skel_joint_index(const char *name);   /* data name -> index, or -1 */

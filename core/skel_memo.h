@@ -29,6 +29,7 @@ typedef struct skel_memo {
     uint64_t rkey[SKEL_NJOINTS][SKEL_MEMO_WAYS][3];
     double R[SKEL_NJOINTS][SKEL_MEMO_WAYS][9];
     unsigned char rused[SKEL_NJOINTS], rnext[SKEL_NJOINTS];
+    signed char dof_of[SKEL_NJOINTS][3]; /* the DOF of each joint axis, or -1 (fixed value) */
 } skel_memo;
 
 void skel_memo_init(skel_memo *m);
