@@ -21,18 +21,70 @@ int rot3_order_valid(const char *order)
     return c >= 0 && order[3] == '\0' && a != b && b != c && a != c;
 }
 
-/* The product for axes known at compile time: the same operations in the same order as the
- * general loop below (so the same bits), which the compiler unrolls with the elementary
- * matrices' layout folded in. */
+/* Entry (q, j) of rot3_axis_cs(axis, c, s): constant-folded when the arguments are constants. */
+static inline double axis_entry(int axis, int q, int j, double c, double s)
+{
+    int i = (axis + 1) % 3, k = (axis + 2) % 3;
+    return q == axis && j == axis ? 1.0
+           : q == j               ? c
+           : q == k && j == i     ? s
+           : q == i && j == k     ? -s
+                                  : 0.0;
+}
+
+/* The product for axes known at compile time, in scalars: the same operations in the same
+ * order as the general loop below, rot3_axis_cs then rot3_mul twice (so the same bits), but no
+ * factor goes through memory (building them in arrays and reading them back in 16-byte pieces
+ * stalled on store forwarding). */
 static inline void from_euler_axes(int a0, int a1, int a2, const double c[3], const double s[3],
                                    double R[9])
 {
-    double E[9];
-    rot3_axis_cs(a0, c[a0], s[a0], R);
-    rot3_axis_cs(a1, c[a1], s[a1], E);
-    rot3_mul(R, E, R);
-    rot3_axis_cs(a2, c[a2], s[a2], E);
-    rot3_mul(R, E, R);
+    double c0 = c[a0], s0 = s[a0], c1 = c[a1], s1 = s[a1], c2 = c[a2], s2 = s[a2];
+    double t00 = axis_entry(a0, 0, 0, c0, s0) * axis_entry(a1, 0, 0, c1, s1) +
+                 axis_entry(a0, 0, 1, c0, s0) * axis_entry(a1, 1, 0, c1, s1) +
+                 axis_entry(a0, 0, 2, c0, s0) * axis_entry(a1, 2, 0, c1, s1);
+    double t01 = axis_entry(a0, 0, 0, c0, s0) * axis_entry(a1, 0, 1, c1, s1) +
+                 axis_entry(a0, 0, 1, c0, s0) * axis_entry(a1, 1, 1, c1, s1) +
+                 axis_entry(a0, 0, 2, c0, s0) * axis_entry(a1, 2, 1, c1, s1);
+    double t02 = axis_entry(a0, 0, 0, c0, s0) * axis_entry(a1, 0, 2, c1, s1) +
+                 axis_entry(a0, 0, 1, c0, s0) * axis_entry(a1, 1, 2, c1, s1) +
+                 axis_entry(a0, 0, 2, c0, s0) * axis_entry(a1, 2, 2, c1, s1);
+    double t10 = axis_entry(a0, 1, 0, c0, s0) * axis_entry(a1, 0, 0, c1, s1) +
+                 axis_entry(a0, 1, 1, c0, s0) * axis_entry(a1, 1, 0, c1, s1) +
+                 axis_entry(a0, 1, 2, c0, s0) * axis_entry(a1, 2, 0, c1, s1);
+    double t11 = axis_entry(a0, 1, 0, c0, s0) * axis_entry(a1, 0, 1, c1, s1) +
+                 axis_entry(a0, 1, 1, c0, s0) * axis_entry(a1, 1, 1, c1, s1) +
+                 axis_entry(a0, 1, 2, c0, s0) * axis_entry(a1, 2, 1, c1, s1);
+    double t12 = axis_entry(a0, 1, 0, c0, s0) * axis_entry(a1, 0, 2, c1, s1) +
+                 axis_entry(a0, 1, 1, c0, s0) * axis_entry(a1, 1, 2, c1, s1) +
+                 axis_entry(a0, 1, 2, c0, s0) * axis_entry(a1, 2, 2, c1, s1);
+    double t20 = axis_entry(a0, 2, 0, c0, s0) * axis_entry(a1, 0, 0, c1, s1) +
+                 axis_entry(a0, 2, 1, c0, s0) * axis_entry(a1, 1, 0, c1, s1) +
+                 axis_entry(a0, 2, 2, c0, s0) * axis_entry(a1, 2, 0, c1, s1);
+    double t21 = axis_entry(a0, 2, 0, c0, s0) * axis_entry(a1, 0, 1, c1, s1) +
+                 axis_entry(a0, 2, 1, c0, s0) * axis_entry(a1, 1, 1, c1, s1) +
+                 axis_entry(a0, 2, 2, c0, s0) * axis_entry(a1, 2, 1, c1, s1);
+    double t22 = axis_entry(a0, 2, 0, c0, s0) * axis_entry(a1, 0, 2, c1, s1) +
+                 axis_entry(a0, 2, 1, c0, s0) * axis_entry(a1, 1, 2, c1, s1) +
+                 axis_entry(a0, 2, 2, c0, s0) * axis_entry(a1, 2, 2, c1, s1);
+    R[0] = t00 * axis_entry(a2, 0, 0, c2, s2) + t01 * axis_entry(a2, 1, 0, c2, s2) +
+           t02 * axis_entry(a2, 2, 0, c2, s2);
+    R[1] = t00 * axis_entry(a2, 0, 1, c2, s2) + t01 * axis_entry(a2, 1, 1, c2, s2) +
+           t02 * axis_entry(a2, 2, 1, c2, s2);
+    R[2] = t00 * axis_entry(a2, 0, 2, c2, s2) + t01 * axis_entry(a2, 1, 2, c2, s2) +
+           t02 * axis_entry(a2, 2, 2, c2, s2);
+    R[3] = t10 * axis_entry(a2, 0, 0, c2, s2) + t11 * axis_entry(a2, 1, 0, c2, s2) +
+           t12 * axis_entry(a2, 2, 0, c2, s2);
+    R[4] = t10 * axis_entry(a2, 0, 1, c2, s2) + t11 * axis_entry(a2, 1, 1, c2, s2) +
+           t12 * axis_entry(a2, 2, 1, c2, s2);
+    R[5] = t10 * axis_entry(a2, 0, 2, c2, s2) + t11 * axis_entry(a2, 1, 2, c2, s2) +
+           t12 * axis_entry(a2, 2, 2, c2, s2);
+    R[6] = t20 * axis_entry(a2, 0, 0, c2, s2) + t21 * axis_entry(a2, 1, 0, c2, s2) +
+           t22 * axis_entry(a2, 2, 0, c2, s2);
+    R[7] = t20 * axis_entry(a2, 0, 1, c2, s2) + t21 * axis_entry(a2, 1, 1, c2, s2) +
+           t22 * axis_entry(a2, 2, 1, c2, s2);
+    R[8] = t20 * axis_entry(a2, 0, 2, c2, s2) + t21 * axis_entry(a2, 1, 2, c2, s2) +
+           t22 * axis_entry(a2, 2, 2, c2, s2);
 }
 
 void rot3_from_euler_cs(const char *order, const double c[3], const double s[3], double R[9])

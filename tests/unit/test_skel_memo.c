@@ -67,10 +67,24 @@ static void test_signed_zero_kept_apart(void)
     CHECK(!signbit(s));
 }
 
+/* rot3_from_euler as it was before the cos/sin split and the unrolled orders: the reference
+ * the optimised product must match bit for bit. */
+static void from_euler_reference(const char *order, const double angles[3], double R[9])
+{
+    double E[9];
+    int ax = rot3_axis_of(order[0]);
+    rot3_axis(ax, angles[ax], R);
+    for (int n = 1; n < 3; n++) {
+        ax = rot3_axis_of(order[n]);
+        rot3_axis(ax, angles[ax], E);
+        rot3_mul(R, E, R);
+    }
+}
+
 static void test_from_euler_cs_matches(void)
 {
     const char *orders[] = {"ZXY", "YXZ", "XYZ", "ZYX"};
-    for (int it = 0; it < 1000; it++) {
+    for (int it = 0; it < 20000; it++) {
         double ang[3], c[3], s[3], Ra[9], Rb[9];
         for (int a = 0; a < 3; a++) {
             double u = uniform();
@@ -78,8 +92,10 @@ static void test_from_euler_cs_matches(void)
             c[a] = cos(ang[a]);
             s[a] = sin(ang[a]);
         }
-        rot3_from_euler(orders[it % 4], ang, Ra);
+        from_euler_reference(orders[it % 4], ang, Ra);
         rot3_from_euler_cs(orders[it % 4], c, s, Rb);
+        CHECK(memcmp(Ra, Rb, sizeof Ra) == 0);
+        rot3_from_euler(orders[it % 4], ang, Rb);
         CHECK(memcmp(Ra, Rb, sizeof Ra) == 0);
     }
 }
