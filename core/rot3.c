@@ -151,6 +151,42 @@ static void first_solution(int i, int j, int k, const double R[9], double out[3]
     out[k] = atan2(M[3 * k2 + k1], M[3 * k1 + k1]);
 }
 
+/* first_solution for axes known at compile time, in scalars: the same operations in the same
+ * order, of which the compiler keeps only the two entries of M that are used. */
+static inline double prod_entry(int i, int j, int r, int c, double ca, double sa, double cb,
+                                double sb)
+{
+    return axis_entry(i, r, 0, ca, sa) * axis_entry(j, 0, c, cb, sb) +
+           axis_entry(i, r, 1, ca, sa) * axis_entry(j, 1, c, cb, sb) +
+           axis_entry(i, r, 2, ca, sa) * axis_entry(j, 2, c, cb, sb);
+}
+
+static inline void first_solution_axes(int i, int j, int k, const double R[9], double out[3],
+                                       double cs[4])
+{
+    double e = (j == (i + 1) % 3) ? 1.0 : -1.0;
+    double sb = e * R[3 * i + k];
+    sb = sb > 1.0 ? 1.0 : sb < -1.0 ? -1.0 : sb;
+    double a = atan2(-e * R[3 * j + k], R[3 * k + k]);
+    double b = asin(sb);
+    double ca = cos(a), sa = sin(a), cb = cos(b), s_b = sin(b);
+    cs[0] = ca;
+    cs[1] = sa;
+    cs[2] = cb;
+    cs[3] = s_b;
+    /* M = A^T R with A = R_i(a) R_j(b); entry (r, c) as first_solution's loop computes it. */
+    int k1 = (k + 1) % 3, k2 = (k + 2) % 3;
+    double m21 = prod_entry(i, j, 0, k2, ca, sa, cb, s_b) * R[k1] +
+                 prod_entry(i, j, 1, k2, ca, sa, cb, s_b) * R[3 + k1] +
+                 prod_entry(i, j, 2, k2, ca, sa, cb, s_b) * R[6 + k1];
+    double m11 = prod_entry(i, j, 0, k1, ca, sa, cb, s_b) * R[k1] +
+                 prod_entry(i, j, 1, k1, ca, sa, cb, s_b) * R[3 + k1] +
+                 prod_entry(i, j, 2, k1, ca, sa, cb, s_b) * R[6 + k1];
+    out[i] = a;
+    out[j] = b;
+    out[k] = atan2(m21, m11);
+}
+
 /* 1 when x and y are the same bits. */
 static int same_bits(double x, double y)
 {
@@ -166,7 +202,12 @@ unsigned rot3_to_euler_cs(const char *order, const double R[9], const double *re
     const double pi = 3.141592653589793238463;
     int i = rot3_axis_of(order[0]), j = rot3_axis_of(order[1]), k = rot3_axis_of(order[2]);
     double s1[3] = {0.0, 0.0, 0.0}, cs[4];
-    first_solution(i, j, k, R, s1, cs);
+    if (i == 2 && j == 0 && k == 1) /* ZXY and YXZ, the skeleton's orders (core/skel.c) */
+        first_solution_axes(2, 0, 1, R, s1, cs);
+    else if (i == 1 && j == 0 && k == 2)
+        first_solution_axes(1, 0, 2, R, s1, cs);
+    else
+        first_solution(i, j, k, R, s1, cs);
     double a = s1[i], b = s1[j];
     if (ref) {
         /* The other solution: (a + pi, pi - b, c + pi). Pick whichever lands nearer ref. */

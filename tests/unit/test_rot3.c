@@ -1,4 +1,6 @@
 /* test_rot3.c - rotation matrices and Euler angles in every order. */
+#include <string.h>
+
 #include "rot3.h"
 #include "test.h"
 
@@ -94,6 +96,72 @@ static void test_unwrap(void)
     CHECK_NEAR(rot3_unwrap(-1.0, -1.2), -1.0, 0);
 }
 
+/* rot3_to_euler as it was before its unrolled orders (first_solution through rot3_axis and
+ * rot3_mul, all nine entries of M): the reference the optimised one must match bit for bit. */
+static void to_euler_reference(const char *order, const double R[9], const double *ref,
+                               double angles[3])
+{
+    const double pi = 3.141592653589793238463;
+    int i = rot3_axis_of(order[0]), j = rot3_axis_of(order[1]), k = rot3_axis_of(order[2]);
+    double e = (j == (i + 1) % 3) ? 1.0 : -1.0;
+    double sb = e * R[3 * i + k];
+    sb = sb > 1.0 ? 1.0 : sb < -1.0 ? -1.0 : sb;
+    double a = atan2(-e * R[3 * j + k], R[3 * k + k]), b = asin(sb);
+    double A[9], B[9], M[9], s1[3], s2[3];
+    rot3_axis(i, a, A);
+    rot3_axis(j, b, B);
+    rot3_mul(A, B, A);
+    for (int r = 0; r < 3; r++)
+        for (int c = 0; c < 3; c++)
+            M[3 * r + c] = A[r] * R[c] + A[3 + r] * R[3 + c] + A[6 + r] * R[6 + c];
+    int k1 = (k + 1) % 3, k2 = (k + 2) % 3;
+    s1[i] = a;
+    s1[j] = b;
+    s1[k] = atan2(M[3 * k2 + k1], M[3 * k1 + k1]);
+    if (!ref) {
+        for (int n = 0; n < 3; n++)
+            angles[n] = s1[n];
+        return;
+    }
+    s2[i] = s1[i] + pi;
+    s2[j] = pi - s1[j];
+    s2[k] = s1[k] + pi;
+    double d1 = 0.0, d2 = 0.0;
+    for (int n = 0; n < 3; n++) {
+        s1[n] = rot3_unwrap(s1[n], ref[n]);
+        s2[n] = rot3_unwrap(s2[n], ref[n]);
+        d1 += (s1[n] - ref[n]) * (s1[n] - ref[n]);
+        d2 += (s2[n] - ref[n]) * (s2[n] - ref[n]);
+    }
+    for (int n = 0; n < 3; n++)
+        angles[n] = d2 < d1 ? s2[n] : s1[n];
+}
+
+static void test_to_euler_bit_identical(void)
+{
+    const char *const some[] = {"ZXY", "YXZ", "XZY", "ZYX"};
+    unsigned s = 777u;
+    for (int it = 0; it < 20000; it++) {
+        double ang[3], ref[3], R[9], a[3], b[3], c[3], sn[3];
+        for (int n = 0; n < 3; n++) {
+            s = s * 1103515245u + 12345u;
+            double u = (double)(s >> 8) / 16777216.0;
+            ang[n] = u < 0.1 ? 0.0 : u < 0.15 ? 1.5707963267948966 : (u - 0.5) * 7.0;
+            ref[n] = ang[n] + (u - 0.5);
+        }
+        const char *o = some[it % 4];
+        rot3_from_euler(o, ang, R);
+        to_euler_reference(o, R, it % 2 ? ref : NULL, a);
+        rot3_to_euler(o, R, it % 2 ? ref : NULL, b);
+        CHECK(memcmp(a, b, sizeof a) == 0);
+        unsigned known = rot3_to_euler_cs(o, R, it % 2 ? ref : NULL, b, c, sn);
+        CHECK(memcmp(a, b, sizeof a) == 0);
+        for (int n = 0; n < 3; n++)
+            if (known & (1u << n))
+                CHECK(c[n] == cos(b[n]) && sn[n] == sin(b[n]));
+    }
+}
+
 int main(void)
 {
     RUN(test_axis_matrices);
@@ -101,5 +169,6 @@ int main(void)
     RUN(test_roundtrip_all_orders);
     RUN(test_second_branch_and_gimbal);
     RUN(test_unwrap);
+    RUN(test_to_euler_bit_identical);
     return test_summary();
 }
