@@ -34,7 +34,12 @@ static int find(const skel_memo *m, int j, int axis, uint64_t bits)
 /* cos a and sin a as one sincos call: kept out of line, because where the compiler copies the
  * miss path into several branches it emits separate cos and sin calls (same values, 1.6x the
  * time). */
-__attribute__((noinline)) static void cos_sin(double a, double cs[2])
+#if defined(__GNUC__)
+#define SKEL_MEMO_NOINLINE __attribute__((noinline))
+#else
+#define SKEL_MEMO_NOINLINE
+#endif
+SKEL_MEMO_NOINLINE static void cos_sin(double a, double cs[2])
 {
     double c = cos(a), s = sin(a);
     cs[0] = c;
