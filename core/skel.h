@@ -80,6 +80,7 @@ typedef struct skel_pose {
     double rot[SKEL_NJOINTS][9];
 } skel_pose;
 
+/* Each table is one array: skel_dof(0)[i] is skel_dof(i), skel_joint(0)[j] is skel_joint(j). */
 const skel_dof_desc *skel_dof(int i);     /* 0 <= i < SKEL_NDOF, else NULL */
 const skel_joint_desc *skel_joint(int j); /* 0 <= j < SKEL_NJOINTS, else NULL */
 int skel_joint_index(const char *name);   /* data name -> index, or -1 */
@@ -95,6 +96,14 @@ void skel_fk_chain(const double dof[SKEL_NDOF], int j, skel_pose *out);
 /* Local rotation of joint j (0 <= j < SKEL_NJOINTS) in a frame: the elementary rotations of
  * the joint's order, with its DOFs where it has them and its fixed values elsewhere. */
 void skel_local_rotation(int j, const double dof[SKEL_NDOF], double R[9]);
+
+/* The angles (radians, indexed by axis) that skel_local_rotation composes: joint j's DOFs
+ * where it has them, its fixed values elsewhere. */
+void skel_joint_angles(int j, const double dof[SKEL_NDOF], double ang[3]);
+
+/* One step of forward kinematics: joint j's world transform in out from its local rotation L
+ * and its parent's entry in out (for the root, from the frame's root position). */
+void skel_fk_joint(int j, const double dof[SKEL_NDOF], const double L[9], skel_pose *out);
 
 /* World position of joint j's End Site (meaningful for joints with has_end). */
 void skel_end_site(const skel_pose *pose, int j, double out[3]);
