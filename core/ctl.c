@@ -579,6 +579,43 @@ static int viable(const ipm *m, double lo, double *v, double *tv)
     return *v >= lo && *tv <= 0.75 * m->T;
 }
 
+/* The gentlest push (strongest > 0) or brake (strongest < 0) of the step that just began for
+ * which ok holds, by bisection over [0, strongest] (ok is taken to hold at strongest). */
+typedef int (*push_ok)(const ipm *k, const void *goal);
+
+static double gentlest_push(const ipm *m, double strongest, push_ok ok, const void *goal)
+{
+    double a = 0.0, b = strongest;
+    ipm k = *m;
+    for (int it = 0; it < 14; it++) {
+        double mid = 0.5 * (a + b);
+        ipm_set_push(&k, mid, ctl_push_T);
+        if (ok(&k, goal))
+            b = mid;
+        else
+            a = mid;
+    }
+    return b;
+}
+
+typedef struct viable_goal {
+    int slow;
+    double aim, hi;
+    int vault;
+    double early;
+} viable_goal;
+
+static int viable_ok(const ipm *k, const void *goal)
+{
+    const viable_goal *g = goal;
+    double vm, tm;
+    if (g->slow)
+        return viable(k, g->aim, &vm, &tm);
+    vm = ipm_vertical_speed(k, &tm);
+    /* a stall (-1) counts: the gentlest brake is far from one */
+    return vm < 0.0 || (vm <= g->hi && (!g->vault || tm >= g->early));
+}
+
 /* Pushes the step that just began if it is not viable. Counted in c->pushed; returns 1 if it
  * pushed. */
 static int keep_viable(ctl *c)
@@ -600,28 +637,24 @@ static int keep_viable(ctl *c)
     int vault = !slow && tv < early;
     if (!slow && v <= hi && !vault)
         return 0;
-    /* Bisection on the push: [a, b] brackets the gentlest one that does. */
-    double a = 0.0, b = slow ? ctl_push_max : -ctl_push_max;
-    ipm k = c->m;
-    for (int it = 0; it < 14; it++) {
-        double mid = 0.5 * (a + b), vm, tm;
-        ipm_set_push(&k, mid, ctl_push_T);
-        int ok;
-        if (slow) {
-            ok = viable(&k, aim, &vm, &tm);
-        } else {
-            vm = ipm_vertical_speed(&k, &tm);
-            /* a stall (-1) counts: the gentlest brake is far from one */
-            ok = vm < 0.0 || (vm <= hi && (!vault || tm >= early));
-        }
-        if (ok)
-            b = mid;
-        else
-            a = mid;
-    }
-    ipm_set_push(&c->m, b, ctl_push_T);
+    viable_goal g = {slow, aim, hi, vault, early};
+    ipm_set_push(&c->m, gentlest_push(&c->m, slow ? ctl_push_max : -ctl_push_max, viable_ok, &g),
+                 ctl_push_T);
     c->pushed++;
     return 1;
+}
+
+typedef struct short_goal {
+    double p[3], ux, uz, limit, slowest;
+} short_goal;
+
+static int short_ok(const ipm *k, const void *goal)
+{
+    const short_goal *g = goal;
+    double ce[3], ve[3];
+    ipm_predict_end(k, ce, ve);
+    double end = (ce[0] - g->p[0]) * g->ux + (ce[2] - g->p[2]) * g->uz;
+    return end <= g->limit || ipm_vertical_speed(k, NULL) < g->slowest;
 }
 
 /* A step whose COM would end past every foothold in reach: on a descent at more than the
@@ -651,19 +684,8 @@ static int keep_short(ctl *c)
         return 0;
     double limit = (f[0] - p[0]) * ux + (f[2] - p[2]) * uz - ctl_behind_foothold;
     double slowest = 0.3 * c->sh->gait_vvert[c->gait];
-    double a = 0.0, b = -ctl_push_max;
-    ipm k = c->m;
-    for (int it = 0; it < 14; it++) {
-        double mid = 0.5 * (a + b), ce[3], ve[3];
-        ipm_set_push(&k, mid, ctl_push_T);
-        ipm_predict_end(&k, ce, ve);
-        double end = (ce[0] - p[0]) * ux + (ce[2] - p[2]) * uz;
-        if (end <= limit || ipm_vertical_speed(&k, NULL) < slowest)
-            b = mid;
-        else
-            a = mid;
-    }
-    ipm_set_push(&c->m, b, ctl_push_T);
+    short_goal g = {{p[0], p[1], p[2]}, ux, uz, limit, slowest};
+    ipm_set_push(&c->m, gentlest_push(&c->m, -ctl_push_max, short_ok, &g), ctl_push_T);
     c->pushed++;
     return 1;
 }
