@@ -36,6 +36,15 @@ add_test(NAME model.train
 set_tests_properties(model.train PROPERTIES FIXTURES_SETUP stride_model LABELS fixture
                      TIMEOUT 900 ENVIRONMENT "OPENBLAS_NUM_THREADS=1")
 
+# The default model, as `make run` trains it (2000 iterations, about 20-40 s): for the checks
+# that depend on the real model's behaviour (sh.stairs_phase).
+set(STRIDE_DEFAULT_TEST_MODEL ${CMAKE_BINARY_DIR}/default-model.gpdm)
+add_test(NAME model.train_default
+         COMMAND $<TARGET_FILE:stride> train --quiet --out ${STRIDE_DEFAULT_TEST_MODEL}
+         WORKING_DIRECTORY ${PROJECT_SOURCE_DIR})
+set_tests_properties(model.train_default PROPERTIES FIXTURES_SETUP stride_default_model
+                     LABELS fixture TIMEOUT 900)
+
 # Shell-level tests (CLI behaviour, integration): tests/sh/*.sh, run with the built binary.
 # Those listed in STRIDE_SH_MODEL_TESTS get the fixture model. STRIDE_SH_OFF are not ctest
 # tests: walk_quality.sh judges the controller's quality against issue #4's thresholds, several
@@ -53,6 +62,9 @@ foreach(src ${STRIDE_SH_TESTS})
   if(name IN_LIST STRIDE_SH_MODEL_TESTS)
     set_tests_properties(sh.${name} PROPERTIES FIXTURES_REQUIRED stride_model
                          ENVIRONMENT "STRIDE_MODEL=${STRIDE_TEST_MODEL}")
+  elseif(name STREQUAL "stairs_phase")
+    set_tests_properties(sh.${name} PROPERTIES FIXTURES_REQUIRED stride_default_model
+                         ENVIRONMENT "STRIDE_DEFAULT_MODEL=${STRIDE_DEFAULT_TEST_MODEL}")
   endif()
 endforeach()
 
