@@ -659,32 +659,23 @@ static int short_ok(const ipm *k, const void *goal)
 
 /* A step whose COM would end past every foothold in reach: on a descent at more than the
  * stairs gait's speed the next tread's footholds are all closer than where the COM will be at
- * the switch, the one after is beyond ctl_max_rise, and foot_place could only leave the plan
- * where it was, two or three treads down, or across a nosing (the walk then vaulted down the
- * flight and needed a recovery, or stood with its toe in a riser). Braked, as gently as does,
- * until the COM ends ctl_behind_foothold short of the farthest foothold in reach, or until a
- * stronger brake would leave the step slower than 0.3x the gait's orbit at vertical; the
- * footstep is then planned again. Counted in c->pushed. */
+ * the switch, and the tread after is beyond ctl_max_rise. foot_place then falls back to the
+ * farthest foothold short of min_ahead (it used to leave the plan two or three treads down or
+ * across a nosing: the walk vaulted down the flight, or stood with its toe in a riser); this
+ * brakes the step, as gently as does, until the COM ends ctl_behind_foothold short of that
+ * foothold, or until a stronger brake would leave the step slower than 0.3x the gait's orbit
+ * at vertical. The footstep is then planned again. Counted in c->pushed. */
 static int keep_short(ctl *c)
 {
     if (c->m.past_vertical)
         return 0;
     const double *p = c->m.pivot, *n = c->m.next;
     double ux = sin(c->m.dir), uz = cos(c->m.dir);
-    double need = fmax(0.1, c->m.plan_com + 0.08);
     double step = (n[0] - p[0]) * ux + (n[2] - p[2]) * uz;
-    double heel[3] = {n[0] - FOOT_HEEL_BACK * ux, 0.0, n[2] - FOOT_HEEL_BACK * uz};
-    double toe[3] = {n[0] + FOOT_TOE_AHEAD * ux, 0.0, n[2] + FOOT_TOE_AHEAD * uz};
-    int on_one_level = foot_segment_height(c->terr, heel, toe) <= n[1] + 1e-3;
-    if (fabs(n[1] - p[1]) <= ctl_max_rise + 1e-6 && step >= need - 1e-6 && on_one_level)
-        return 0;
-    double f[3] = {n[0], n[1], n[2]};
-    foot_place(c->terr, p, c->m.dir, ctl_max_rise, 0.0, f);
-    if (fabs(f[1] - p[1]) > ctl_max_rise + 1e-6)
-        return 0;
-    double limit = (f[0] - p[0]) * ux + (f[2] - p[2]) * uz - ctl_behind_foothold;
-    double slowest = 0.3 * c->sh->gait_vvert[c->gait];
-    short_goal g = {{p[0], p[1], p[2]}, ux, uz, limit, slowest};
+    if (step >= fmax(0.1, c->m.plan_com + 0.08) - 1e-6 || fabs(n[1] - p[1]) > ctl_max_rise + 1e-6)
+        return 0; /* far enough, or no foothold at all within reach (foot_place's last resort) */
+    short_goal g = {
+        {p[0], p[1], p[2]}, ux, uz, step - ctl_behind_foothold, 0.3 * c->sh->gait_vvert[c->gait]};
     ipm_set_push(&c->m, gentlest_push(&c->m, -ctl_push_max, short_ok, &g), ctl_push_T);
     c->pushed++;
     return 1;
@@ -910,7 +901,7 @@ static double plant_try(const ctl *c, skel_memo *memo, const double in[SKEL_NDOF
 }
 
 /* The planted foot: ankle on target, toe on its lock point, and the heel kept under the
- * locked ankle by swivelling the knee (one secant step from the last frame's swivel): ankle
+ * locked ankle by swivelling the knee (one damped secant step from the last frame's swivel): ankle
  * and toe alone leave the foot free to roll, which walks its sole sideways. The knee starts
  * along the locked foot, so that when the root turns over a planted foot the leg twists at
  * the hip rather than asking the ankle for more twist than it has. */

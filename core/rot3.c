@@ -32,59 +32,25 @@ static inline double axis_entry(int axis, int q, int j, double c, double s)
                                   : 0.0;
 }
 
-/* The product for axes known at compile time, in scalars: the same operations in the same
- * order as the general loop below, rot3_axis_cs then rot3_mul twice (so the same bits), but no
- * factor goes through memory (building them in arrays and reading them back in 16-byte pieces
- * stalled on store forwarding). */
+/* The product for axes known at compile time: the same operations in the same order as the
+ * general loop below, rot3_axis_cs then rot3_mul twice (so the same bits), but with the axes
+ * constant the loops unroll and the zero and one entries fold away, and no factor goes through
+ * memory (building them in arrays and reading them back in 16-byte pieces stalled on store
+ * forwarding). Instruction count the same as the hand-unrolled form it replaced. */
 static inline void from_euler_axes(int a0, int a1, int a2, const double c[3], const double s[3],
                                    double R[9])
 {
-    double c0 = c[a0], s0 = s[a0], c1 = c[a1], s1 = s[a1], c2 = c[a2], s2 = s[a2];
-    double t00 = axis_entry(a0, 0, 0, c0, s0) * axis_entry(a1, 0, 0, c1, s1) +
-                 axis_entry(a0, 0, 1, c0, s0) * axis_entry(a1, 1, 0, c1, s1) +
-                 axis_entry(a0, 0, 2, c0, s0) * axis_entry(a1, 2, 0, c1, s1);
-    double t01 = axis_entry(a0, 0, 0, c0, s0) * axis_entry(a1, 0, 1, c1, s1) +
-                 axis_entry(a0, 0, 1, c0, s0) * axis_entry(a1, 1, 1, c1, s1) +
-                 axis_entry(a0, 0, 2, c0, s0) * axis_entry(a1, 2, 1, c1, s1);
-    double t02 = axis_entry(a0, 0, 0, c0, s0) * axis_entry(a1, 0, 2, c1, s1) +
-                 axis_entry(a0, 0, 1, c0, s0) * axis_entry(a1, 1, 2, c1, s1) +
-                 axis_entry(a0, 0, 2, c0, s0) * axis_entry(a1, 2, 2, c1, s1);
-    double t10 = axis_entry(a0, 1, 0, c0, s0) * axis_entry(a1, 0, 0, c1, s1) +
-                 axis_entry(a0, 1, 1, c0, s0) * axis_entry(a1, 1, 0, c1, s1) +
-                 axis_entry(a0, 1, 2, c0, s0) * axis_entry(a1, 2, 0, c1, s1);
-    double t11 = axis_entry(a0, 1, 0, c0, s0) * axis_entry(a1, 0, 1, c1, s1) +
-                 axis_entry(a0, 1, 1, c0, s0) * axis_entry(a1, 1, 1, c1, s1) +
-                 axis_entry(a0, 1, 2, c0, s0) * axis_entry(a1, 2, 1, c1, s1);
-    double t12 = axis_entry(a0, 1, 0, c0, s0) * axis_entry(a1, 0, 2, c1, s1) +
-                 axis_entry(a0, 1, 1, c0, s0) * axis_entry(a1, 1, 2, c1, s1) +
-                 axis_entry(a0, 1, 2, c0, s0) * axis_entry(a1, 2, 2, c1, s1);
-    double t20 = axis_entry(a0, 2, 0, c0, s0) * axis_entry(a1, 0, 0, c1, s1) +
-                 axis_entry(a0, 2, 1, c0, s0) * axis_entry(a1, 1, 0, c1, s1) +
-                 axis_entry(a0, 2, 2, c0, s0) * axis_entry(a1, 2, 0, c1, s1);
-    double t21 = axis_entry(a0, 2, 0, c0, s0) * axis_entry(a1, 0, 1, c1, s1) +
-                 axis_entry(a0, 2, 1, c0, s0) * axis_entry(a1, 1, 1, c1, s1) +
-                 axis_entry(a0, 2, 2, c0, s0) * axis_entry(a1, 2, 1, c1, s1);
-    double t22 = axis_entry(a0, 2, 0, c0, s0) * axis_entry(a1, 0, 2, c1, s1) +
-                 axis_entry(a0, 2, 1, c0, s0) * axis_entry(a1, 1, 2, c1, s1) +
-                 axis_entry(a0, 2, 2, c0, s0) * axis_entry(a1, 2, 2, c1, s1);
-    R[0] = t00 * axis_entry(a2, 0, 0, c2, s2) + t01 * axis_entry(a2, 1, 0, c2, s2) +
-           t02 * axis_entry(a2, 2, 0, c2, s2);
-    R[1] = t00 * axis_entry(a2, 0, 1, c2, s2) + t01 * axis_entry(a2, 1, 1, c2, s2) +
-           t02 * axis_entry(a2, 2, 1, c2, s2);
-    R[2] = t00 * axis_entry(a2, 0, 2, c2, s2) + t01 * axis_entry(a2, 1, 2, c2, s2) +
-           t02 * axis_entry(a2, 2, 2, c2, s2);
-    R[3] = t10 * axis_entry(a2, 0, 0, c2, s2) + t11 * axis_entry(a2, 1, 0, c2, s2) +
-           t12 * axis_entry(a2, 2, 0, c2, s2);
-    R[4] = t10 * axis_entry(a2, 0, 1, c2, s2) + t11 * axis_entry(a2, 1, 1, c2, s2) +
-           t12 * axis_entry(a2, 2, 1, c2, s2);
-    R[5] = t10 * axis_entry(a2, 0, 2, c2, s2) + t11 * axis_entry(a2, 1, 2, c2, s2) +
-           t12 * axis_entry(a2, 2, 2, c2, s2);
-    R[6] = t20 * axis_entry(a2, 0, 0, c2, s2) + t21 * axis_entry(a2, 1, 0, c2, s2) +
-           t22 * axis_entry(a2, 2, 0, c2, s2);
-    R[7] = t20 * axis_entry(a2, 0, 1, c2, s2) + t21 * axis_entry(a2, 1, 1, c2, s2) +
-           t22 * axis_entry(a2, 2, 1, c2, s2);
-    R[8] = t20 * axis_entry(a2, 0, 2, c2, s2) + t21 * axis_entry(a2, 1, 2, c2, s2) +
-           t22 * axis_entry(a2, 2, 2, c2, s2);
+    double c0 = c[a0], s0 = s[a0], c1 = c[a1], s1 = s[a1], c2 = c[a2], s2 = s[a2], t[9];
+    for (int q = 0; q < 3; q++)
+        for (int j = 0; j < 3; j++)
+            t[3 * q + j] = axis_entry(a0, q, 0, c0, s0) * axis_entry(a1, 0, j, c1, s1) +
+                           axis_entry(a0, q, 1, c0, s0) * axis_entry(a1, 1, j, c1, s1) +
+                           axis_entry(a0, q, 2, c0, s0) * axis_entry(a1, 2, j, c1, s1);
+    for (int q = 0; q < 3; q++)
+        for (int j = 0; j < 3; j++)
+            R[3 * q + j] = t[3 * q] * axis_entry(a2, 0, j, c2, s2) +
+                           t[3 * q + 1] * axis_entry(a2, 1, j, c2, s2) +
+                           t[3 * q + 2] * axis_entry(a2, 2, j, c2, s2);
 }
 
 void rot3_from_euler_cs(const char *order, const double c[3], const double s[3], double R[9])

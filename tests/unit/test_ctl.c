@@ -174,16 +174,23 @@ static void test_deterministic(void)
     ctl_destroy(b);
 }
 
+/* A full-mode controller that has walked straight for 5 s (f: its last frame), or NULL. */
+static ctl *walking(ctl_frame *f)
+{
+    ctl *c = make(CTL_MODE_FULL, NULL);
+    for (int i = 0; c && i < 36 * 5; i++)
+        ctl_step(c, f);
+    return c;
+}
+
 /* A 90 degree turn: the root turns toward the new heading by the rule's one sixth per frame
  * once it starts, and ends within 10 degrees of it in a few steps; the walk goes on. */
 static void test_turn(void)
 {
-    ctl *c = make(CTL_MODE_FULL, NULL);
+    ctl_frame f;
+    ctl *c = walking(&f);
     if (!c)
         return;
-    ctl_frame f;
-    for (int i = 0; i < 36 * 5; i++)
-        ctl_step(c, &f);
     double target = PI / 2.0;
     ctl_set_heading(c, target);
     int started = -1, settled = -1, rule_ok = 1;
@@ -215,12 +222,10 @@ static void test_turn(void)
  * the same step). */
 static void test_reversal(void)
 {
-    ctl *c = make(CTL_MODE_FULL, NULL);
+    ctl_frame f;
+    ctl *c = walking(&f);
     if (!c)
         return;
-    ctl_frame f;
-    for (int i = 0; i < 36 * 5; i++)
-        ctl_step(c, &f);
     double start = f.heading, step_start = f.heading, worst = 0.0;
     uint64_t step = f.step_index, steps_turning = 0;
     ctl_set_heading(c, start + PI);
