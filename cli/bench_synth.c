@@ -69,6 +69,7 @@ int bench_synth(int argc, char **argv)
     ctl_config_default(&cfg);
     cfg.fps = 36.0;
     cfg.seed = 1;
+    cfg.latent_var = 0; /* as `stride serve` runs the controller */
     for (int i = 1; i < argc; i++) {
         const char *a = argv[i], *val = i + 1 < argc ? argv[i + 1] : NULL;
         if (strcmp(a, "-h") == 0 || strcmp(a, "--help") == 0) {

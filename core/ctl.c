@@ -127,6 +127,7 @@ void ctl_config_default(ctl_config *cfg)
     cfg->mode = CTL_MODE_FULL;
     cfg->seed = 0;
     cfg->shared = NULL;
+    cfg->latent_var = 1;
 }
 
 /* 0 to 1 with zero slope and curvature at both ends (C2), so that ramps in the constraints
@@ -274,7 +275,7 @@ static st_status begin_successor(ctl *c)
 {
     c->next_pending = 0;
     st_status st = gen_begin(c->model, c->ws, c->step.feat[c->step.k], 1 - c->step.stance,
-                             c->sh->model_fps, &c->next);
+                             c->sh->model_fps, c->cfg.latent_var, &c->next);
     if (st == ST_OK)
         c->next_pending = 1;
     return st;
@@ -291,9 +292,9 @@ static st_status new_step(ctl *c, const double start[FEAT_DIM], int stance)
         return ST_OK;
     }
     /* The step was begun from this pose during the last one (begin_successor); finish it. */
-    st_status st = c->next_pending
-                       ? gen_advance(c->model, c->ws, &c->next, GEN_MAX_FRAMES)
-                       : gen_step_make(c->model, c->ws, start, stance, c->sh->model_fps, &c->next);
+    st_status st = c->next_pending ? gen_advance(c->model, c->ws, &c->next, GEN_MAX_FRAMES)
+                                   : gen_step_make(c->model, c->ws, start, stance, c->sh->model_fps,
+                                                   c->cfg.latent_var, &c->next);
     if (st != ST_OK)
         return st;
     c->step = c->next.s;
@@ -399,7 +400,7 @@ st_status ctl_shared_create(const gpdm_model *model, ctl_mode mode, ctl_shared *
         gpdm_ws *ws = NULL;
         st_status st = gpdm_ws_create(sh->model, &ws);
         if (st == ST_OK)
-            st = gen_step_make(sh->model, ws, sh->start_feat, sh->start_stance, sh->model_fps,
+            st = gen_step_make(sh->model, ws, sh->start_feat, sh->start_stance, sh->model_fps, 1,
                                &sh->first);
         gpdm_ws_free(ws);
         if (st != ST_OK) {
@@ -1281,7 +1282,7 @@ st_status ctl_step(ctl *c, ctl_frame *out)
     out->desired_heading = c->desired;
     out->frame_index = c->frames;
     out->time = c->time;
-    out->latent_var = c->step.var;
+    out->latent_var = c->cfg.latent_var ? c->step.var : 0.0;
     out->recoveries = c->recoveries;
     out->governed = c->governed;
     out->pushed = c->pushed;

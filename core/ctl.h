@@ -33,6 +33,10 @@ typedef struct ctl_config {
     /* Per-model precomputation (ctl_shared_create) for this mode, or NULL: then ctl_create
      * computes its own (a few milliseconds: servers create it once and pass it here). */
     const ctl_shared *shared;
+    /* 1 (default): fill ctl_frame.latent_var, which costs a triangular solve over the training
+     * set once per step (about 5% of a frame); 0 leaves it 0, for callers that do not report
+     * it (the server). The frames are the same either way. */
+    int latent_var;
 } ctl_config;
 
 /* Everything a client or test needs about one output frame. */
@@ -50,7 +54,8 @@ typedef struct ctl_frame {
     uint64_t frame_index;   /* frames produced since create/reset */
     double time;            /* session time of this frame (s) */
     double latent[4];       /* GPDM latent point of this frame (0 in ipm-only mode) */
-    double latent_var;      /* GPDM dynamics variance at the latent point, once per step */
+    double latent_var;      /* GPDM dynamics variance at the latent point, once per step (0
+                             * when ctl_config.latent_var is 0) */
     uint64_t governed;      /* support switches at which the speed governor acted (ctl.c) */
     uint64_t pushed;        /* support switches at which an ankle push kept the step viable */
     uint64_t recoveries;    /* times the pendulum was put back on its orbit after a failure */

@@ -40,7 +40,7 @@ void gen_foot_heights(const double f[FEAT_DIM], double *hl, double *hr)
 }
 
 st_status gen_begin(const gpdm_model *m, gpdm_ws *ws, const double start[FEAT_DIM], int stance,
-                    double fps, gen_work *w)
+                    double fps, int want_var, gen_work *w)
 {
     if (m->q != 4 || m->d != FEAT_DIM)
         return ST_EINVAL;
@@ -57,7 +57,8 @@ st_status gen_begin(const gpdm_model *m, gpdm_ws *ws, const double start[FEAT_DI
     if (st != ST_OK)
         return st;
     double xn[4];
-    if ((st = gpdm_g(m, out->x[0], xn, &out->var, ws)) != ST_OK)
+    out->var = 0.0;
+    if ((st = gpdm_g(m, out->x[0], xn, want_var ? &out->var : NULL, ws)) != ST_OK)
         return st;
     if ((st = gpdm_f(m, out->x[0], out->feat[0], NULL, ws)) != ST_OK)
         return st;
@@ -130,8 +131,8 @@ st_status gen_advance(const gpdm_model *m, gpdm_ws *ws, gen_work *w, int frames)
 }
 
 st_status gen_step_make(const gpdm_model *m, gpdm_ws *ws, const double start[FEAT_DIM], int stance,
-                        double fps, gen_work *w)
+                        double fps, int want_var, gen_work *w)
 {
-    st_status st = gen_begin(m, ws, start, stance, fps, w);
+    st_status st = gen_begin(m, ws, start, stance, fps, want_var, w);
     return st == ST_OK ? gen_advance(m, ws, w, GEN_MAX_FRAMES) : st;
 }

@@ -54,14 +54,15 @@ typedef struct gen_work {
 } gen_work;
 
 /* Starts the step that begins at pose `start` (features) with `stance` as the stance foot;
- * fps is the model's frame rate. q must be 4. ST_OK, or the GP's error. */
+ * fps is the model's frame rate; with want_var, w->s.var is the dynamics variance at the
+ * seed (else 0). q must be 4. ST_OK, or the GP's error. */
 st_status gen_begin(const gpdm_model *m, gpdm_ws *ws, const double start[FEAT_DIM], int stance,
-                    double fps, gen_work *w);
+                    double fps, int want_var, gen_work *w);
 /* Rolls out up to `frames` more frames; w->done once the switch (or GEN_MAX_FRAMES) is
  * reached, and then w->s is complete. */
 st_status gen_advance(const gpdm_model *m, gpdm_ws *ws, gen_work *w, int frames);
 /* Both at once. */
 st_status gen_step_make(const gpdm_model *m, gpdm_ws *ws, const double start[FEAT_DIM], int stance,
-                        double fps, gen_work *w);
+                        double fps, int want_var, gen_work *w);
 
 #endif

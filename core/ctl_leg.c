@@ -138,29 +138,63 @@ static void toe_for(skel_memo *m, double dof[SKEL_NDOF], const leg_idx *l, const
     dof[l->ankle + 1] = save1;
 }
 
+/* World direction of the rotation axis of joint j's angle about `axis` (0 = x ...), for the
+ * joint's angles in dof under the parent's world rotation P: the elementary rotations before it
+ * in the Euler order turn it. d(point)/d(angle) = that axis x (point - joint). */
+static void euler_axis_world(skel_memo *m, const double dof[SKEL_NDOF], int j, int axis,
+                             const double P[9], double w[3])
+{
+    const skel_joint_desc *jd = skel_joint(j);
+    double v[3] = {0.0, 0.0, 0.0};
+    v[axis] = 1.0;
+    int pos = 0;
+    while (pos < 3 && rot3_axis_of(jd->order[pos]) != axis)
+        pos++;
+    for (int i = pos - 1; i >= 0; i--) {
+        int a = rot3_axis_of(jd->order[i]);
+        double ang = jd->fixed[a], c, s, E[9];
+        for (int d = 0; d < jd->ndof; d++)
+            if (skel_dof(jd->first_dof + d)->axis == a)
+                ang = dof[jd->first_dof + d];
+        skel_memo_cos_sin(m, j, a, ang, &c, &s);
+        rot3_axis_cs(a, c, s, E);
+        rot3_apply(E, v, v);
+    }
+    rot3_apply(P, v, w);
+}
+
 double leg_point_foot_m(skel_memo *m, double dof[SKEL_NDOF], int side, const double toe_target[3])
 {
     leg_idx l = leg_of(side);
     skel_pose p;
     skel_memo_fk_chain(m, dof, l.foot, &p); /* toe_for needs the tibia frame and the ankle */
     double a[2] = {dof[l.ankle], dof[l.ankle + 1]}, toe[3], err = 0.0, lt[9];
+    int axis[2] = {skel_dof(l.ankle)->axis, skel_dof(l.ankle + 1)->axis};
     skel_memo_local_rotation(m, l.toes, dof, lt);
+    toe_for(m, dof, &l, &p, a, lt, toe);
     for (int it = 0; it < 5; it++) {
-        toe_for(m, dof, &l, &p, a, lt, toe);
         double r[3], J[3][2];
         for (int k = 0; k < 3; k++)
             r[k] = toe[k] - toe_target[k];
         err = sqrt(r[0] * r[0] + r[1] * r[1] + r[2] * r[2]);
         if (err < 1e-7)
             break;
-        const double h = 1e-6;
+        /* Analytic Jacobian: each ankle angle turns the toe about its world axis. (Finite
+         * differences cost two more toe evaluations per iteration, 6% of a frame.) */
+        double save0 = dof[l.ankle], save1 = dof[l.ankle + 1], arm[3];
+        dof[l.ankle] = a[0];
+        dof[l.ankle + 1] = a[1];
+        for (int k = 0; k < 3; k++)
+            arm[k] = toe[k] - p.pos[l.foot][k];
         for (int c = 0; c < 2; c++) {
-            double b[2] = {a[0], a[1]}, tb[3];
-            b[c] += h;
-            toe_for(m, dof, &l, &p, b, lt, tb);
-            for (int k = 0; k < 3; k++)
-                J[k][c] = (tb[k] - toe[k]) / h;
+            double w[3];
+            euler_axis_world(m, dof, l.foot, axis[c], p.rot[l.tibia], w);
+            J[0][c] = w[1] * arm[2] - w[2] * arm[1];
+            J[1][c] = w[2] * arm[0] - w[0] * arm[2];
+            J[2][c] = w[0] * arm[1] - w[1] * arm[0];
         }
+        dof[l.ankle] = save0;
+        dof[l.ankle + 1] = save1;
         /* Damped normal equations, 2x2. */
         double A00 = 1e-9, A01 = 0.0, A11 = 1e-9, g0 = 0.0, g1 = 0.0;
         for (int k = 0; k < 3; k++) {
@@ -175,14 +209,16 @@ double leg_point_foot_m(skel_memo *m, double dof[SKEL_NDOF], int side, const dou
             break;
         a[0] -= (A11 * g0 - A01 * g1) / det;
         a[1] -= (A00 * g1 - A01 * g0) / det;
+        toe_for(m, dof, &l, &p, a, lt, toe);
     }
     if (isfinite(a[0]) && isfinite(a[1])) {
         dof[l.ankle] = a[0];
         dof[l.ankle + 1] = a[1];
+    } else {
+        a[0] = dof[l.ankle];
+        a[1] = dof[l.ankle + 1];
+        toe_for(m, dof, &l, &p, a, lt, toe);
     }
-    a[0] = dof[l.ankle];
-    a[1] = dof[l.ankle + 1];
-    toe_for(m, dof, &l, &p, a, lt, toe);
     double r[3] = {toe[0] - toe_target[0], toe[1] - toe_target[1], toe[2] - toe_target[2]};
     return sqrt(r[0] * r[0] + r[1] * r[1] + r[2] * r[2]);
 }

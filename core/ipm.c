@@ -40,10 +40,12 @@ static void shape(double u, double *s, double *ds, double *dds)
         *dds = 0.0;
         return;
     }
-    double a = 0.5 * IPM_PI * u, sa = sin(a);
+    /* One sine and cosine (sin 2a = 2 sin a cos a, cos 2a = 1 - 2 sin^2 a): the pendulum's
+     * derivative calls this four times per RK4 step, for every prediction. */
+    double a = 0.5 * IPM_PI * u, sa = sin(a), ca = cos(a);
     *s = sa * sa;
-    *ds = 0.5 * IPM_PI * sin(2.0 * a);
-    *dds = 0.5 * IPM_PI * IPM_PI * cos(2.0 * a);
+    *ds = IPM_PI * sa * ca;
+    *dds = 0.5 * IPM_PI * IPM_PI * (1.0 - 2.0 * sa * sa);
 }
 
 static prof profile(const ipm *m, double th)

@@ -173,6 +173,7 @@ static void on_established(srv_server *srv, struct lws *wsi, ws_pss *pss)
     cc.mode = srv->cfg.mode;
     cc.seed = s->seed;
     cc.shared = srv->shared;
+    cc.latent_var = 0; /* not part of the protocol */
     st_error err = {0, ""};
     if (ctl_create(srv->cfg.model, &s->terr_live, &cc, &s->c, &err) != ST_OK) {
         lwsl_err("session %s: controller: %s\n", s->sid, err.msg);

@@ -47,15 +47,21 @@ static void train_model(void)
     train_data_free(&ts);
 }
 
-static ctl *make(ctl_mode mode, const terrain *t)
+static ctl *make_var(ctl_mode mode, const terrain *t, int latent_var)
 {
     ctl_config cfg;
     ctl_config_default(&cfg);
     cfg.mode = mode;
+    cfg.latent_var = latent_var;
     ctl *c = NULL;
     st_error err = {0};
     CHECK_EQ_INT(ctl_create(mode == CTL_MODE_IPM_ONLY ? NULL : model, t, &cfg, &c, &err), ST_OK);
     return c;
+}
+
+static ctl *make(ctl_mode mode, const terrain *t)
+{
+    return make_var(mode, t, 1);
 }
 
 static double mid_sole_dist(const double dof[SKEL_NDOF], int side, const double ref[3])
@@ -141,27 +147,40 @@ static void test_gpdm_only_straight(void)
 /* Same model, seed and inputs: the same bits; reset gives the first frames again. */
 static void test_deterministic(void)
 {
-    ctl *a = make(CTL_MODE_FULL, NULL), *b = make(CTL_MODE_FULL, NULL);
-    if (!a || !b)
+    /* c skips the latent variance (as the server does): the same frames, variance 0. */
+    ctl *a = make(CTL_MODE_FULL, NULL), *b = make(CTL_MODE_FULL, NULL),
+        *c = make_var(CTL_MODE_FULL, NULL, 0);
+    if (!a || !b || !c)
         return;
-    ctl_frame fa, fb, keep[40];
-    int same = 1;
+    ctl_frame fa, fb, fc, keep[40];
+    int same = 1, same_novar = 1, var_a = 0, var_c = 0;
     for (int i = 0; i < 36 * 20; i++) {
         if (i == 100) {
             ctl_set_heading(a, 2.0);
             ctl_set_heading(b, 2.0);
+            ctl_set_heading(c, 2.0);
         }
         if (i == 400) {
             ctl_set_direction(a, 1.0, -1.0);
             ctl_set_direction(b, 1.0, -1.0);
+            ctl_set_direction(c, 1.0, -1.0);
         }
         ctl_step(a, &fa);
         ctl_step(b, &fb);
+        ctl_step(c, &fc);
+        same_novar &= memcmp(fa.dof, fc.dof, sizeof fa.dof) == 0 && fa.stance == fc.stance &&
+                      fa.step_index == fc.step_index;
+        var_a += fa.latent_var > 0.0;
+        var_c += fc.latent_var != 0.0;
         if (i < 40)
             keep[i] = fa;
         same &= memcmp(&fa, &fb, sizeof fa) == 0;
     }
     CHECK(same);
+    CHECK(same_novar);
+    CHECK(var_a > 0);
+    CHECK_EQ_INT(var_c, 0);
+    ctl_destroy(c);
     ctl_reset(a);
     ctl_set_heading(a, 0.0);
     int again = 1;

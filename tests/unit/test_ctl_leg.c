@@ -93,6 +93,18 @@ static void test_point_foot_recovers_ankle(void)
     double a2[3], t2[3];
     leg_foot(dof, SKEL_RIGHT, a2, t2);
     CHECK(dist(a, a2) < 1e-12);
+    /* The left foot from far off (near the flex limits): the Gauss-Newton steps need the
+     * Jacobian right to arrive within the five iterations. */
+    pose(dof);
+    int lflex = skel_dof_index("ankle_l_flex");
+    dof[lflex] = -0.5;
+    dof[lflex + 1] = 0.45;
+    leg_foot(dof, SKEL_LEFT, a, toe);
+    dof[lflex] = 0.6;
+    dof[lflex + 1] = -0.3;
+    CHECK(leg_point_foot(dof, SKEL_LEFT, toe) < 1e-7);
+    CHECK_NEAR(dof[lflex], -0.5, 1e-6);
+    CHECK_NEAR(dof[lflex + 1], 0.45, 1e-6);
 }
 
 static void test_knee_dir_perpendicular(void)
