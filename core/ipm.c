@@ -32,9 +32,9 @@ typedef struct prof {
 } prof;
 
 /* sin x and cos x by their Taylor series to x^21 and x^22 for |x| <= pi/2 (within 3.4e-16 of
- * libm's there, measured), libm beyond. The pendulum's angle and the profile's phase stay in that
- * range, and the derivative that needs them runs four times per RK4 step of every prediction:
- * libm's sincos was a tenth of a frame, this is a third of that. */
+ * libm's there, measured), libm beyond. The pendulum's angle and the profile's phase stay in
+ * that range, and the derivative that needs them runs four times per RK4 step of every
+ * prediction: libm's sincos was a tenth of a frame, this is a third of that. */
 static void sin_cos(double x, double *s, double *c)
 {
     static const double S[11] = {1.0,
