@@ -1,11 +1,14 @@
-/* bench_synth.c - `stride bench synth`: one session, one core, every ctl_step timed.
+/* bench_synth.c - `stride bench synth`: sessions on one core, every ctl_step timed.
  *
- * The session walks a steering pattern: by default a seeded random new heading every 2 to 6
- * s (turns up to 180 degrees either way), or the events of a walk script (--script), looped
- * with a reset when the walk is longer than the script. The first second is warm-up and not
- * counted. The thread is pinned to the CPU it starts on and BLAS runs single-threaded, so the
- * figure is per core. Frames per second per core is 1 / mean wall time per frame; the CPU
- * time of the thread is printed beside it, since on a shared machine the two differ.
+ * Each session walks a steering pattern: by default a seeded random new heading every 2 to 6
+ * s (turns up to 180 degrees either way; session i uses seed + i), or the events of a walk
+ * script (--script), looped with a reset when the walk is longer than the script. The first
+ * second is warm-up and not counted. With --sessions K, the K sessions are stepped in turn
+ * as a server's worker steps them, so that each step finds its own state and the model's
+ * arrays as cold as they are there (one session keeps everything in cache). The thread is
+ * pinned to the CPU it starts on and BLAS runs single-threaded, so the figure is per core.
+ * Frames per second per core is 1 / mean wall time per frame; the CPU time of the thread is
+ * printed beside it, since on a shared machine the two differ.
  */
 #define _GNU_SOURCE /* sched_setaffinity, sched_getcpu */
 #include "bench_synth.h"
@@ -30,7 +33,7 @@
 static void synth_usage(FILE *out)
 {
     fprintf(out, "usage: stride bench synth [options]\n\n"
-                 "Times the controller: one session on one core (pinned, single-threaded BLAS),\n"
+                 "Times the controller: sessions on one core (pinned, single-threaded BLAS),\n"
                  "every ctl_step measured. Prints microseconds per output frame (mean, p50, p99,\n"
                  "max) and frames per second per core. The walk follows a seeded random steering\n"
                  "pattern (a new heading every 2-6 s), or the events of a walk script.\n\n"
@@ -41,7 +44,9 @@ static void synth_usage(FILE *out)
                  "  --seconds S     walk length in simulated seconds (default 120), 2..3600\n"
                  "  --script FILE   steer with this walk script instead (looped)\n"
                  "  --fps N         output frame rate, 36..120 (default 36)\n"
-                 "  --seed N        steering and controller seed (default 1)\n"
+                 "  --seed N        steering and controller seed (default 1; session i: N + i)\n"
+                 "  --sessions K    step K sessions in turn, as a server worker does (default 1;\n"
+                 "                  1..2000): their states and the model leave the cache\n"
                  "  -h, --help      this help\n");
 }
 
@@ -61,10 +66,51 @@ static double synth_rand(uint64_t *s)
     return (double)(z >> 11) * (1.0 / 9007199254740992.0);
 }
 
+/* One benchmarked session: its controller, terrain and steering state. */
+typedef struct synth_session {
+    ctl *c;
+    terrain *terr;
+    uint64_t rs;
+    double heading, next_turn, loop_t0;
+    int next;
+} synth_session;
+
+/* Applies what session s's steering pattern does at time now; 0, or -1 with why set. */
+static int steer(synth_session *s, const walk_script *script, const char *script_path, double now,
+                 char *why, size_t whyn)
+{
+    if (script_path) {
+        if (now - s->loop_t0 >= script->end) { /* loop the script */
+            ctl_reset(s->c);
+            terrain_init_flat(s->terr);
+            ctl_set_terrain(s->c, s->terr);
+            s->loop_t0 = now;
+            s->next = 0;
+        }
+        while (s->next < script->n && script->ev[s->next].t <= now - s->loop_t0 + 1e-9) {
+            char msg[512];
+            if (walk_apply(s->c, &script->ev[s->next], s->terr, msg, sizeof msg) != ST_OK) {
+                snprintf(why, whyn, "%s:%d: entry %d: %s", script_path, script->ev[s->next].line,
+                         s->next, msg);
+                return -1;
+            }
+            s->next++;
+        }
+    } else if (now >= s->next_turn) {
+        s->heading +=
+            (synth_rand(&s->rs) < 0.5 ? -1.0 : 1.0) * synth_rand(&s->rs) * 3.14159265358979;
+        s->heading = atan2(sin(s->heading), cos(s->heading));
+        ctl_set_heading(s->c, s->heading);
+        s->next_turn = now + 2.0 + 4.0 * synth_rand(&s->rs);
+    }
+    return 0;
+}
+
 int bench_synth(int argc, char **argv)
 {
     const char *model_path = NULL, *mode_name = "full", *script_path = NULL;
     double seconds = 120.0;
+    uint64_t nsessions = 1;
     ctl_config cfg;
     ctl_config_default(&cfg);
     cfg.fps = 36.0;
@@ -93,6 +139,8 @@ int bench_synth(int argc, char **argv)
             bad = args_double(val, 36.0, 120.0, &cfg.fps);
         else if (strcmp(a, "--seed") == 0)
             bad = args_u64(val, &cfg.seed);
+        else if (strcmp(a, "--sessions") == 0)
+            bad = args_u64(val, &nsessions) || nsessions < 1 || nsessions > 2000;
         else {
             fprintf(stderr, "stride bench synth: unknown option '%s'\n\n", a);
             synth_usage(stderr);
@@ -117,15 +165,14 @@ int bench_synth(int argc, char **argv)
     }
 
     char why[1024] = "";
-    int rc = 1;
+    int rc = 1, ns = (int)nsessions;
     gpdm_model *model = NULL;
     walk_script script = {0};
-    ctl *c = NULL;
+    ctl_shared *shared = NULL;
     double *us = NULL;
-    terrain *terr = malloc(sizeof *terr);
-    if (!terr)
+    synth_session *ss = calloc((size_t)ns, sizeof *ss);
+    if (!ss)
         return 1;
-    terrain_init_flat(terr);
     if (cfg.mode != CTL_MODE_IPM_ONLY || model_path) {
         const char *path = model_path ? model_path : "data/models/default.gpdm";
         if (modelio_load(path, &model, why, sizeof why) != 0) {
@@ -139,11 +186,33 @@ int bench_synth(int argc, char **argv)
         goto done;
     }
     int n = walk_frames(seconds, cfg.fps), warm = (int)ceil(cfg.fps);
-    us = malloc((size_t)n * sizeof *us);
+    us = malloc((size_t)n * (size_t)ns * sizeof *us);
     st_error err = {0, ""};
-    if (!us || ctl_create(model, terr, &cfg, &c, &err) != ST_OK) {
-        fprintf(stderr, "stride bench synth: %s\n", us ? err.msg : "out of memory");
+    if (!us) {
+        fprintf(stderr, "stride bench synth: out of memory\n");
         goto done;
+    }
+    /* Shared per-model precomputation, as the server does it: once, not per session. */
+    if (ctl_shared_create(model, cfg.mode, &shared, &err) != ST_OK) {
+        fprintf(stderr, "stride bench synth: %s\n", err.msg);
+        goto done;
+    }
+    for (int i = 0; i < ns; i++) {
+        ctl_config sc = cfg;
+        sc.seed = cfg.seed + (uint64_t)i;
+        sc.shared = shared;
+        ss[i].terr = malloc(sizeof *ss[i].terr);
+        if (!ss[i].terr) {
+            fprintf(stderr, "stride bench synth: out of memory\n");
+            goto done;
+        }
+        terrain_init_flat(ss[i].terr);
+        if (ctl_create(model, ss[i].terr, &sc, &ss[i].c, &err) != ST_OK) {
+            fprintf(stderr, "stride bench synth: %s\n", err.msg);
+            goto done;
+        }
+        ss[i].rs = sc.seed;
+        ss[i].next_turn = 2.0;
     }
 
     mat_blas_set_threads(1);
@@ -156,46 +225,27 @@ int bench_synth(int argc, char **argv)
         pinned = sched_setaffinity(0, sizeof set, &set) == 0;
     }
 
-    uint64_t rs = cfg.seed;
-    double heading = 0.0, next_turn = 2.0, loop_t0 = 0.0;
-    int next = 0;
     double wall0 = stopwatch_now(), cpu_warm = stopwatch_thread_cpu();
     for (int k = 0; k < n; k++) {
         double now = k / cfg.fps;
-        if (script_path) {
-            if (now - loop_t0 >= script.end) { /* loop the script */
-                ctl_reset(c);
-                terrain_init_flat(terr);
-                ctl_set_terrain(c, terr);
-                loop_t0 = now;
-                next = 0;
-            }
-            while (next < script.n && script.ev[next].t <= now - loop_t0 + 1e-9) {
-                if (walk_apply(c, &script.ev[next], terr, why, sizeof why) != ST_OK) {
-                    fprintf(stderr, "stride bench synth: %s:%d: entry %d: %s\n", script_path,
-                            script.ev[next].line, next, why);
-                    goto done;
-                }
-                next++;
-            }
-        } else if (now >= next_turn) {
-            heading += (synth_rand(&rs) < 0.5 ? -1.0 : 1.0) * synth_rand(&rs) * 3.14159265358979;
-            heading = atan2(sin(heading), cos(heading));
-            ctl_set_heading(c, heading);
-            next_turn = now + 2.0 + 4.0 * synth_rand(&rs);
-        }
         if (k == warm) {
             cpu_warm = stopwatch_thread_cpu();
             wall0 = stopwatch_now();
         }
-        ctl_frame f;
-        double t0 = stopwatch_now();
-        st_status st = ctl_step(c, &f);
-        us[k] = 1e6 * (stopwatch_now() - t0);
-        if (st != ST_OK) {
-            fprintf(stderr, "stride bench synth: the controller failed at frame %d: %s\n", k,
-                    st_status_name(st));
-            goto done;
+        for (int i = 0; i < ns; i++) {
+            if (steer(&ss[i], &script, script_path, now, why, sizeof why) != 0) {
+                fprintf(stderr, "stride bench synth: %s\n", why);
+                goto done;
+            }
+            ctl_frame f;
+            double t0 = stopwatch_now();
+            st_status st = ctl_step(ss[i].c, &f);
+            us[(size_t)k * (size_t)ns + (size_t)i] = 1e6 * (stopwatch_now() - t0);
+            if (st != ST_OK) {
+                fprintf(stderr, "stride bench synth: session %d failed at frame %d: %s\n", i, k,
+                        st_status_name(st));
+                goto done;
+            }
         }
     }
     double wall = stopwatch_now() - wall0, cpu_s = stopwatch_thread_cpu() - cpu_warm;
@@ -206,31 +256,36 @@ int bench_synth(int argc, char **argv)
         clk[i] = 1e6 * (stopwatch_now() - a);
     }
     qsort(clk, 1001, sizeof *clk, cmp_double);
-    int m = n - warm;
-    double *v = us + warm, sum = 0.0;
-    for (int i = 0; i < m; i++)
+    size_t m = (size_t)(n - warm) * (size_t)ns;
+    double *v = us + (size_t)warm * (size_t)ns, sum = 0.0;
+    for (size_t i = 0; i < m; i++)
         sum += v[i];
-    qsort(v, (size_t)m, sizeof *v, cmp_double);
-    double mean = sum / m, p50 = v[(m - 1) / 2], p99 = v[(size_t)ceil(0.99 * m) - 1],
+    qsort(v, m, sizeof *v, cmp_double);
+    double mean = sum / (double)m, p50 = v[(m - 1) / 2], p99 = v[(size_t)ceil(0.99 * m) - 1],
            max = v[m - 1];
-    printf("bench synth: mode %s, model %s, %s; %d frames timed (%.0f s of walk at %g fps, "
-           "first %d frames of warm-up not counted)\n",
+    printf("bench synth: mode %s, model %s, %s; %zu frames timed (%.0f s of walk at %g fps x %d "
+           "session%s, first %d frames of warm-up not counted)\n",
            mode_name, model_path ? model_path : "none",
-           script_path ? script_path : "random steering", m, m / cfg.fps, cfg.fps, warm);
-    printf("  one session on CPU %d (%s), BLAS single-threaded\n", cpu,
-           pinned ? "pinned" : "not pinned");
+           script_path ? script_path : "random steering", m, (n - warm) / cfg.fps, cfg.fps, ns,
+           ns == 1 ? "" : "s", warm);
+    printf("  %d session%s on CPU %d (%s), stepped in turn, BLAS single-threaded\n", ns,
+           ns == 1 ? "" : "s", cpu, pinned ? "pinned" : "not pinned");
     printf("  us per frame: mean %.2f  p50 %.2f  p99 %.2f  max %.2f  (clock reads alone: %.3f)\n",
            mean, p50, p99, max, clk[500]);
     printf("  frames per second per core: %.0f (1 / mean); thread CPU %.3f s for %.3f s of "
            "stepping: %.0f frames per CPU second\n",
-           1e6 / mean, cpu_s, wall, m / cpu_s);
+           1e6 / mean, cpu_s, wall, (double)m / cpu_s);
     printf("  sessions per core at %g fps: %.0f\n", cfg.fps, 1e6 / mean / cfg.fps);
     rc = 0;
 done:
-    if (c)
-        ctl_destroy(c);
+    for (int i = 0; i < ns; i++) {
+        if (ss[i].c)
+            ctl_destroy(ss[i].c);
+        free(ss[i].terr);
+    }
+    free(ss);
+    ctl_shared_free(shared);
     free(us);
-    free(terr);
     walk_script_free(&script);
     gpdm_model_free(model);
     return rc;
