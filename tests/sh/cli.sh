@@ -23,6 +23,11 @@ for c in train walk serve metrics bench; do
     expect 0 "stride $c --help" "$bin" $c --help
     expect 2 "stride $c --no-such-option" "$bin" $c --no-such-option
 done
+expect 2 "bench synth --sessions 0 is a usage error" "$bin" bench synth --mode ipm-only --sessions 0
+expect 2 "bench synth --sessions 2001 is a usage error" "$bin" bench synth --mode ipm-only --sessions 2001
+if "$bin" bench synth --mode ipm-only --seconds 2 --sessions 3 2>&1 | grep -q '^  3 sessions on CPU'; then
+    pass=$((pass + 1)); echo "ok   bench synth --sessions 3 steps three sessions"
+else fail=$((fail + 1)); echo "FAIL bench synth --sessions 3"; fi
 rm -f /tmp/stride-cli-test.$$
 echo "$pass passed, $fail failed"
 [ "$fail" = 0 ]
