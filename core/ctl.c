@@ -46,6 +46,7 @@ static const double ctl_drop_soft = 0.015;    /* m: rounding of the root's reach
 static const double ctl_drop_release = 0.12;  /* s: how the root comes back up */
 static const double ctl_drop_rate = 0.3;      /* m/s: how fast it may go down */
 static const double ctl_lift_blend = 0.1;     /* s: a lifting leg's angles join the swing */
+static const double ctl_world_foot = 0.85;    /* of the swing: the foot turns as the data's from */
 static const double ctl_max_rise = 0.21;      /* m: most a footstep climbs or drops (one stair) */
 static const double ctl_reach_margin = 0.02;  /* m: planted legs stay this much short of straight */
 static const double ctl_swivel_damp = 0.008;  /* m/rad: heel response below which swivel damps */
@@ -1017,6 +1018,20 @@ static void lower_root_to_reach(ctl *c, skel_memo *memo, double dof[SKEL_NDOF], 
     dof[SKEL_ROOT_Y] -= c->drop;
 }
 
+/* The ankle angles of `side` that turn its foot as the generated pose's foot is turned in the
+ * world (toe at the ankle plus foot_vec), the ankle staying where it is. */
+static void world_foot_angles(skel_memo *memo, const double dof[SKEL_NDOF], int side,
+                              const double foot_vec[3], double out[2])
+{
+    double d[SKEL_NDOF], an[3], tn[3];
+    memcpy(d, dof, sizeof d);
+    leg_foot_m(memo, d, side, an, tn);
+    double tt[3] = {an[0] + foot_vec[0], an[1] + foot_vec[1], an[2] + foot_vec[2]};
+    leg_point_foot_m(memo, d, side, tt);
+    out[0] = d[ankle_dof(side)];
+    out[1] = d[ankle_dof(side) + 1];
+}
+
 /* Composes the constrained pose of the current frame into out->dof. */
 static void synthesize(ctl *c, double dt, ctl_frame *out)
 {
@@ -1049,8 +1064,13 @@ static void synthesize(ctl *c, double dt, ctl_frame *out)
     /* Swing foot. */
     double a_nat[3], toe_nat[3], target[3];
     leg_foot_m(&memo, dof, sw, a_nat, toe_nat);
+    double foot_vec[3] = {toe_nat[0] - a_nat[0], toe_nat[1] - a_nat[1], toe_nat[2] - a_nat[2]};
     double ah = skel_ankle_height(), margin = 0.0;
     int land = c->step.land > 0 ? c->step.land : 1;
+    /* The data's foot orientation is a flat-ground one: on a step up or down the foot keeps its
+     * joint angles (turned as on the flat, it swung its toe into the treads' clearance). */
+    double to_y = c->landed ? c->lock_ankle[sw][1] - ah : c->m.next[1];
+    int world = c->cfg.mode != CTL_MODE_IPM_ONLY && fabs(to_y - c->swing_start[1]) < 1e-3;
     if (c->lift_pending) {
         for (int k = 0; k < 3; k++)
             c->lift[k] = c->lock_ankle[sw][k] - a_nat[k];
@@ -1111,6 +1131,8 @@ static void synthesize(ctl *c, double dt, ctl_frame *out)
         blend_pole(&memo, dof, sw, fw, w, pole_sw);
         leg_reach_m(&memo, dof, sw, target, pole_sw, ctl_leg_buffer);
         double natural[2] = {dof[ankle_dof(sw)], dof[ankle_dof(sw) + 1]};
+        if (world)
+            world_foot_angles(&memo, dof, sw, foot_vec, natural); /* as the swing ended */
         leg_point_foot_m(&memo, dof, sw, c->lock_toe[sw]);
         for (int k = 0; k < 2; k++)
             dof[ankle_dof(sw) + k] = (1.0 - w) * natural[k] + w * dof[ankle_dof(sw) + k];
@@ -1129,6 +1151,17 @@ static void synthesize(ctl *c, double dt, ctl_frame *out)
             /* Ease the ankle out of its flat stance angles after lift-off. */
             for (int k = 0; k < 2; k++)
                 dof[ankle_dof(sw) + k] += wl * (c->lift_ankle[k] - dof[ankle_dof(sw) + k]);
+            /* Late in the swing the foot turns as the generated foot is turned in the world, not
+             * by its joint angles: the swing leg reaches further forward than the data's (the
+             * footstep is ahead of the generated landing), which tips a foot with the data's
+             * ankle angles toe-up; it then landed with its toe 9 cm up and slapped flat in two
+             * model frames. Earlier blends skim the toe over the floor (M2). */
+            double ww = smooth01((u / land - ctl_world_foot) / (1.0 - ctl_world_foot)), wa[2];
+            if (world && ww > 0.0) {
+                world_foot_angles(&memo, dof, sw, foot_vec, wa);
+                for (int k = 0; k < 2; k++)
+                    dof[ankle_dof(sw) + k] += ww * (wa[k] - dof[ankle_dof(sw) + k]);
+            }
         }
         out->contact[sw] = 0;
     }
