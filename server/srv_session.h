@@ -116,7 +116,6 @@ typedef struct srv_session {
     uint64_t n;        /* next step index = next frame seq */
     uint64_t grid_ns;  /* origin of the step grid (t0, moved on by skipped overruns) */
     uint64_t due_ns;
-    int heap_i;
     proto_format format;
     double rate_hz, state_hz;
     uint64_t next_state_n;

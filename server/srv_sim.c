@@ -43,7 +43,7 @@ typedef struct srv_worker {
     srv_session **inbox;
     int nin, capin;
     int stop;
-    srv_session **heap; /* worker only */
+    struct srv_heap_ent *heap; /* worker only */
     int nheap, capheap;
     srv_event *local; /* events of one pass, flushed to the outbox at once */
     int nlocal, caplocal;
@@ -63,20 +63,25 @@ struct srv_sim {
 
 /* ---- min-heap by due_ns ---------------------------------------------------------------- */
 
+/* The due time is kept beside the pointer: sifting compares a dozen entries per step, and
+ * reading them from the sessions was a cache miss each (4% of a worker at 1000 sessions). */
+typedef struct srv_heap_ent {
+    uint64_t due;
+    srv_session *s;
+} srv_heap_ent;
+
 static void heap_swap(srv_worker *w, int a, int b)
 {
-    srv_session *t = w->heap[a];
+    srv_heap_ent t = w->heap[a];
     w->heap[a] = w->heap[b];
     w->heap[b] = t;
-    w->heap[a]->heap_i = a;
-    w->heap[b]->heap_i = b;
 }
 
 static void heap_up(srv_worker *w, int i)
 {
     while (i > 0) {
         int p = (i - 1) / 2;
-        if (w->heap[p]->due_ns <= w->heap[i]->due_ns)
+        if (w->heap[p].due <= w->heap[i].due)
             break;
         heap_swap(w, p, i);
         i = p;
@@ -87,9 +92,9 @@ static void heap_down(srv_worker *w, int i)
 {
     for (;;) {
         int l = 2 * i + 1, r = l + 1, m = i;
-        if (l < w->nheap && w->heap[l]->due_ns < w->heap[m]->due_ns)
+        if (l < w->nheap && w->heap[l].due < w->heap[m].due)
             m = l;
-        if (r < w->nheap && w->heap[r]->due_ns < w->heap[m]->due_ns)
+        if (r < w->nheap && w->heap[r].due < w->heap[m].due)
             m = r;
         if (m == i)
             return;
@@ -102,25 +107,23 @@ static int heap_push(srv_worker *w, srv_session *s)
 {
     if (w->nheap == w->capheap) {
         int cap = w->capheap ? 2 * w->capheap : 64;
-        srv_session **h = realloc(w->heap, (size_t)cap * sizeof *h);
+        srv_heap_ent *h = realloc(w->heap, (size_t)cap * sizeof *h);
         if (!h)
             return -1;
         w->heap = h;
         w->capheap = cap;
     }
-    w->heap[w->nheap] = s;
-    s->heap_i = w->nheap++;
-    heap_up(w, s->heap_i);
+    w->heap[w->nheap].due = s->due_ns;
+    w->heap[w->nheap].s = s;
+    heap_up(w, w->nheap++);
     return 0;
 }
 
 static void heap_pop_top(srv_worker *w)
 {
-    w->heap[0]->heap_i = -1;
     w->nheap--;
     if (w->nheap > 0) {
         w->heap[0] = w->heap[w->nheap];
-        w->heap[0]->heap_i = 0;
         heap_down(w, 0);
     }
 }
@@ -420,11 +423,11 @@ static void *worker_main(void *arg)
             atomic_store_explicit(&w->heartbeat_ns, now, memory_order_relaxed);
             if (w->stop)
                 break;
-            if (w->nheap && w->heap[0]->due_ns <= now + SIM_SLACK_NS)
+            if (w->nheap && w->heap[0].due <= now + SIM_SLACK_NS)
                 break;
             uint64_t until = now + SIM_IDLE_WAIT_NS;
-            if (w->nheap && w->heap[0]->due_ns < until)
-                until = w->heap[0]->due_ns;
+            if (w->nheap && w->heap[0].due < until)
+                until = w->heap[0].due;
             struct timespec ts;
             timespec_at(until, &ts);
             pthread_cond_timedwait(&w->cv, &w->m, &ts);
@@ -435,7 +438,7 @@ static void *worker_main(void *arg)
             break;
 
         uint64_t start = srv_clock_ns(), now = start, flushed = start;
-        while (w->nheap && w->heap[0]->due_ns <= now + SIM_SLACK_NS) {
+        while (w->nheap && w->heap[0].due <= now + SIM_SLACK_NS) {
             /* Hand over what is ready at least every millisecond: under load this loop may
              * never run dry, and frames must not wait for it. */
             if (now - flushed >= SIM_FLUSH_NS) {
@@ -444,7 +447,7 @@ static void *worker_main(void *arg)
                 atomic_store_explicit(&w->heartbeat_ns, now, memory_order_relaxed);
                 flushed = start = now;
             }
-            srv_session *s = w->heap[0];
+            srv_session *s = w->heap[0].s;
             if (step_session(w, s, now)) {
                 heap_pop_top(w);
                 atomic_fetch_sub_explicit(&w->nsessions, 1, memory_order_relaxed);
@@ -452,6 +455,7 @@ static void *worker_main(void *arg)
                 s->c = NULL;
                 local_event(w, s, SRV_EV_RELEASE);
             } else {
+                w->heap[0].due = s->due_ns;
                 heap_down(w, 0);
             }
             now = srv_clock_ns();
@@ -604,7 +608,7 @@ void srv_sim_free(srv_sim *sim)
     for (int i = 0; i < sim->n; i++) {
         srv_worker *w = &sim->w[i];
         for (int k = 0; k < w->nheap; k++)
-            srv_session_free(w->heap[k]);
+            srv_session_free(w->heap[k].s);
         for (int k = 0; k < w->nin; k++)
             srv_session_free(w->inbox[k]);
         free(w->heap);
