@@ -32,22 +32,25 @@
 
 static void synth_usage(FILE *out)
 {
-    fprintf(out, "usage: stride bench synth [options]\n\n"
-                 "Times the controller: sessions on one core (pinned, single-threaded BLAS),\n"
-                 "every ctl_step measured. Prints microseconds per output frame (mean, p50, p99,\n"
-                 "max) and frames per second per core. The walk follows a seeded random steering\n"
-                 "pattern (a new heading every 2-6 s), or the events of a walk script.\n\n"
-                 "options:\n"
-                 "  --model FILE    trained model (default data/models/default.gpdm; not read in\n"
-                 "                  ipm-only mode)\n"
-                 "  --mode M        full (default), ipm-only or gpdm-only\n"
-                 "  --seconds S     walk length in simulated seconds (default 120), 2..3600\n"
-                 "  --script FILE   steer with this walk script instead (looped)\n"
-                 "  --fps N         output frame rate, 36..120 (default 36)\n"
-                 "  --seed N        steering and controller seed (default 1; session i: N + i)\n"
-                 "  --sessions K    step K sessions in turn, as a server worker does (default 1;\n"
-                 "                  1..2000): their states and the model leave the cache\n"
-                 "  -h, --help      this help\n");
+    fprintf(out,
+            "usage: stride bench synth [options]\n\n"
+            "Times the controller: sessions on one core (pinned, single-threaded BLAS),\n"
+            "every ctl_step measured. Prints microseconds per output frame (mean, p50, p99,\n"
+            "max) and frames per second per core. The walk follows a seeded random steering\n"
+            "pattern (a new heading every 2-6 s by default), or the events of a walk script.\n\n"
+            "options:\n"
+            "  --model FILE    trained model (default data/models/default.gpdm; not read in\n"
+            "                  ipm-only mode)\n"
+            "  --mode M        full (default), ipm-only or gpdm-only\n"
+            "  --seconds S     walk length in simulated seconds (default 120), 2..3600\n"
+            "  --script FILE   steer with this walk script instead (looped)\n"
+            "  --fps N         output frame rate, 36..120 (default 36)\n"
+            "  --seed N        steering and controller seed (default 1; session i: N + i)\n"
+            "  --steer S       a new random heading every S/2..3S/2 s (default 4; the load\n"
+            "                  benchmark's clients use 2)\n"
+            "  --sessions K    step K sessions in turn, as a server worker does (default 1;\n"
+            "                  1..2000): their states and the model leave the cache\n"
+            "  -h, --help      this help\n");
 }
 
 static int cmp_double(const void *a, const void *b)
@@ -76,8 +79,8 @@ typedef struct synth_session {
 } synth_session;
 
 /* Applies what session s's steering pattern does at time now; 0, or -1 with why set. */
-static int steer(synth_session *s, const walk_script *script, const char *script_path, double now,
-                 char *why, size_t whyn)
+static int steer(synth_session *s, const walk_script *script, const char *script_path, double every,
+                 double now, char *why, size_t whyn)
 {
     if (script_path) {
         if (now - s->loop_t0 >= script->end) { /* loop the script */
@@ -101,7 +104,7 @@ static int steer(synth_session *s, const walk_script *script, const char *script
             (synth_rand(&s->rs) < 0.5 ? -1.0 : 1.0) * synth_rand(&s->rs) * 3.14159265358979;
         s->heading = atan2(sin(s->heading), cos(s->heading));
         ctl_set_heading(s->c, s->heading);
-        s->next_turn = now + 2.0 + 4.0 * synth_rand(&s->rs);
+        s->next_turn = now + every * (0.5 + synth_rand(&s->rs));
     }
     return 0;
 }
@@ -109,7 +112,7 @@ static int steer(synth_session *s, const walk_script *script, const char *script
 int bench_synth(int argc, char **argv)
 {
     const char *model_path = NULL, *mode_name = "full", *script_path = NULL;
-    double seconds = 120.0;
+    double seconds = 120.0, every = 4.0;
     uint64_t nsessions = 1;
     ctl_config cfg;
     ctl_config_default(&cfg);
@@ -139,6 +142,8 @@ int bench_synth(int argc, char **argv)
             bad = args_double(val, 36.0, 120.0, &cfg.fps);
         else if (strcmp(a, "--seed") == 0)
             bad = args_u64(val, &cfg.seed);
+        else if (strcmp(a, "--steer") == 0)
+            bad = args_double(val, 0.1, 3600.0, &every);
         else if (strcmp(a, "--sessions") == 0)
             bad = args_u64(val, &nsessions) || nsessions < 1 || nsessions > 2000;
         else {
@@ -212,7 +217,7 @@ int bench_synth(int argc, char **argv)
             goto done;
         }
         ss[i].rs = sc.seed;
-        ss[i].next_turn = 2.0;
+        ss[i].next_turn = 0.5 * every;
     }
 
     mat_blas_set_threads(1);
@@ -233,7 +238,7 @@ int bench_synth(int argc, char **argv)
             wall0 = stopwatch_now();
         }
         for (int i = 0; i < ns; i++) {
-            if (steer(&ss[i], &script, script_path, now, why, sizeof why) != 0) {
+            if (steer(&ss[i], &script, script_path, every, now, why, sizeof why) != 0) {
                 fprintf(stderr, "stride bench synth: %s\n", why);
                 goto done;
             }
