@@ -50,6 +50,7 @@ static const double ctl_world_foot = 0.85;    /* of the swing: the foot turns as
 static const double ctl_max_rise = 0.21;      /* m: most a footstep climbs or drops (one stair) */
 static const double ctl_reach_margin = 0.02;  /* m: planted legs stay this much short of straight */
 static const double ctl_swivel_damp = 0.008;  /* m/rad: heel response below which swivel damps */
+static const double ctl_roll_free = 0.001;    /* m: heel miss left to the swivel alone */
 static const double ctl_push_T = 0.2;         /* s: an ankle push's duration (keep_viable) */
 static const double ctl_push_max = 30.0;      /* rad/s^2: its largest peak */
 static const double ctl_early_vertical = 0.3; /* of the step: earlier passes vault (keep_viable) */
@@ -932,10 +933,34 @@ static void plant_foot(ctl *c, skel_memo *memo, double dof[SKEL_NDOF], int side,
      * turning stance; above 0.45 the knee's jolts exceed the clips' largest. */
     phi = fmax(phi0 - 0.45, fmin(phi0 + 0.45, phi));
     phi = fmax(-1.2, fmin(1.2, phi));
-    double e2 = plant_try(c, memo, in, d1, side, target, phi, p1);
+    double e2 = plant_try(c, memo, in, d1, side, target, phi, p1), e = e0;
     if (fabs(e2) < fabs(e0)) {
         memcpy(dof, d1, sizeof d1);
         c->swivel[side] = phi;
+        memcpy(c->plant_pole[side], p1, sizeof p1);
+        c->plant_ankle[side][0] = dof[ad];
+        c->plant_ankle[side][1] = dof[ad + 1];
+        e = e2;
+    } else {
+        phi = phi0;
+    }
+    /* What the swivel cannot remove (late in a stance whose root turns over the foot, no
+     * swivel keeps the heel under: the leg has no ankle roll), the ankle takes by moving
+     * sideways over the sole, the foot rolling about its heel-toe line as a subtalar joint
+     * would: heel and toe stay where they were planted. Beyond ctl_roll_free only, so that
+     * straight walking pays nothing. */
+    double over = fabs(e) - ctl_roll_free;
+    if (over <= 0.0)
+        return;
+    const double *la = c->lock_ankle[side], *lt = c->lock_toe[side];
+    double fx = lt[0] - la[0], fz = lt[2] - la[2], fl = sqrt(fx * fx + fz * fz);
+    if (fl < 1e-9)
+        return;
+    double d = (e > 0.0 ? -over : over) / fl,
+           shifted[3] = {target[0] + d * fz, target[1], target[2] - d * fx};
+    double e3 = plant_try(c, memo, in, d1, side, shifted, phi, p1);
+    if (fabs(e3) < fabs(e)) {
+        memcpy(dof, d1, sizeof d1);
         memcpy(c->plant_pole[side], p1, sizeof p1);
         c->plant_ankle[side][0] = dof[ad];
         c->plant_ankle[side][1] = dof[ad + 1];
