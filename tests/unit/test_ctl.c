@@ -212,10 +212,22 @@ static void test_turn(void)
         return;
     double target = PI / 2.0;
     ctl_set_heading(c, target);
-    int started = -1, settled = -1, rule_ok = 1;
-    double prev = f.heading;
+    int started = -1, settled = -1, rule_ok = 1, stance = f.stance;
+    double prev = f.heading, heel0[3] = {0}, slide = 0.0;
     for (int i = 0; i < 36 * 10; i++) {
         ctl_step(c, &f);
+        /* The planted heel stays where it was put while the root turns over it (the ankle
+         * rolls over the sole; the heel slid up to 14 mm on the default model when it could
+         * not). */
+        skel_pose p;
+        skel_fk(f.dof, &p);
+        skel_foot sf;
+        skel_foot_points(&p, f.stance, &sf);
+        if (f.stance != stance || i == 0)
+            memcpy(heel0, sf.heel, sizeof heel0);
+        else
+            slide = fmax(slide, hypot(sf.heel[0] - heel0[0], sf.heel[2] - heel0[2]));
+        stance = f.stance;
         double turn = f.heading - prev;
         if (started < 0 && fabs(turn) > 1e-12) {
             started = i;
@@ -226,8 +238,10 @@ static void test_turn(void)
             settled = i;
         prev = f.heading;
     }
-    printf("  90 degree turn: starts after %d frames, within 10 degrees after %.2f s\n", started,
-           settled / 36.0);
+    printf("  90 degree turn: starts after %d frames, within 10 degrees after %.2f s, stance heel "
+           "slide max %.2f mm\n",
+           started, settled / 36.0, 1e3 * slide);
+    CHECK(slide < 0.004);
     CHECK(started >= 0 && started < 36);
     CHECK(rule_ok);
     CHECK(settled > 0 && settled < 36 * 3);
