@@ -273,11 +273,13 @@ static void stance_on_tread(const sole *soles, int n, const unsigned char *stanc
     r->overhang_mean = r->stance_raised ? sum / r->stance_raised : 0.0;
 }
 
+/* Between the first and the last nosing: the last step's tread is flush with the landing (up)
+ * or the floor (down), level ground on which the COM bobs as on any flat walk. */
 static int over_flight(const terrain_stairs *s, const double *p)
 {
     double dx = p[0] - s->x, dz = p[2] - s->z, sn = sin(s->heading), cs = cos(s->heading);
     double u = dx * sn + dz * cs, v = dx * cs - dz * sn;
-    return u >= 0.0 && u <= s->count * s->run && fabs(v) <= 0.5 * s->width;
+    return u >= 0.0 && u <= (s->count - 1) * s->run && fabs(v) <= 0.5 * s->width;
 }
 
 static void flights(int n, const double *com, const terrain *terr, metrics_flight *fl, int max_fl,

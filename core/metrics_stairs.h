@@ -21,9 +21,10 @@
  * than METRICS_STAIRS_DROP lower; each stance interval counts with its largest overhang.
  *
  * COM. A flight traversal is a maximal run of frames with the COM's ground point over a
- * staircase's flight (its steps, not the landing). Its climb is the COM height change from the
- * first to the last frame, and its reversal the largest move against the climb's direction
- * (0 for a monotone path).
+ * staircase's flight: between its first and its last nosing (the last step's tread is level
+ * with the landing, or with the floor going down, and belongs to it). Its climb is the COM
+ * height change from the first to the last frame, and its reversal the largest move against
+ * the climb's direction (0 for a monotone path).
  */
 #ifndef CORE_METRICS_STAIRS_H
 #define CORE_METRICS_STAIRS_H

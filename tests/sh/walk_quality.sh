@@ -12,7 +12,8 @@
 #       (straight, turns)
 #   M5  every turn settles within 10 degrees (settle times are reported, not bounded)
 #   M10 stairs: every nosing passed with clearance >= 2 cm, stance overhang <= 20% of the sole,
-#       COM height monotone per flight (reversal <= 1 mm), it reaches the landing (0.96 m)
+#       COM height monotone per flight, first to last nosing (reversal <= 1 mm), it reaches
+#       the landing (0.96 m)
 #       and climbs and descends a flight
 #   10-minute walk: no NaN, step period mean within 25% of the clips' step time, no freeze
 #       (no gap between switches over 2 clip step times), latent variance < 2 x training max

@@ -195,8 +195,9 @@ static void test_overhang(void)
 
 static void test_com_flights(void)
 {
-    /* Six steps up from z = 1 (flight to z = 2.74), COM walking +Z 2 cm per frame from z = 0
-     * (to 2.38) and rising linearly over the flight: monotone. */
+    /* Six steps up from z = 1 (nosings from z = 1 to 2.45; the sixth tread, to 2.74, is level
+     * with the landing), COM walking +Z 2 cm per frame from z = 0 (to 2.38) and rising linearly
+     * over the flight: monotone. */
     terrain t = one_flight(1.0, 6, 0);
     track(SKEL_LEFT, 0.0, 0.0, 0.0, 0.0);
     memset(stance, 1, sizeof stance);
@@ -230,9 +231,13 @@ static void test_com_flights(void)
     com[3 * 40 + 1] += 0.01 + (com[3 * 39 + 1] - com[3 * 40 + 1]);
     CHECK_EQ_INT(metrics_stairs(frames, N, stance, com, &t, NULL, 0, fl, 2, &r, NULL), ST_OK);
     CHECK_EQ_INT(r.flights, 1);
-    CHECK_EQ_INT(fl[0].first, 0);
+    CHECK_EQ_INT(fl[0].first, 13);               /* z = 2.44: past the last nosing (2.45) */
     CHECK(fl[0].last >= 84 && fl[0].last <= 85); /* z = 1 at k = 85, up to rounding */
-    CHECK(fl[0].climb < -0.9);
+    CHECK(fl[0].climb < -0.75);                  /* from z = 2.44 down: 0.79 m */
+    CHECK_NEAR(fl[0].reversal, 0.01, 1e-12);
+    /* A bob on the last tread, level with the landing, is not on the flight. */
+    com[3 * 6 + 1] -= 0.03;
+    CHECK_EQ_INT(metrics_stairs(frames, N, stance, com, &t, NULL, 0, fl, 2, &r, NULL), ST_OK);
     CHECK_NEAR(fl[0].reversal, 0.01, 1e-12);
     /* Beside the flight: no traversal. */
     for (int k = 0; k < N; k++)
