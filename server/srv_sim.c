@@ -45,7 +45,8 @@ typedef struct srv_worker {
     int stop;
     struct srv_heap_ent *heap; /* worker only */
     int nheap, capheap;
-    srv_event *local; /* events of one pass, flushed to the outbox at once */
+    uint64_t arrivals; /* sessions pushed so far: the heap's tie-break */
+    srv_event *local;  /* events of one pass, flushed to the outbox at once */
     int nlocal, caplocal;
     atomic_int nsessions;
     atomic_uint_fast64_t heartbeat_ns, busy_ns;
@@ -64,11 +65,19 @@ struct srv_sim {
 /* ---- min-heap by due_ns ---------------------------------------------------------------- */
 
 /* The due time is kept beside the pointer: sifting compares a dozen entries per step, and
- * reading them from the sessions was a cache miss each (4% of a worker at 1000 sessions). */
+ * reading them from the sessions was a cache miss each (4% of a worker at 1000 sessions).
+ * Sessions of one phase group are due at the same time; ties go by arrival (ord), so that
+ * each session keeps its place in its group's pass from frame to frame and its frames leave
+ * at a steady point of the period (the heap alone would reshuffle them). */
 typedef struct srv_heap_ent {
-    uint64_t due;
+    uint64_t due, ord;
     srv_session *s;
 } srv_heap_ent;
+
+static int heap_before(const srv_heap_ent *a, const srv_heap_ent *b)
+{
+    return a->due < b->due || (a->due == b->due && a->ord < b->ord);
+}
 
 static void heap_swap(srv_worker *w, int a, int b)
 {
@@ -81,7 +90,7 @@ static void heap_up(srv_worker *w, int i)
 {
     while (i > 0) {
         int p = (i - 1) / 2;
-        if (w->heap[p].due <= w->heap[i].due)
+        if (!heap_before(&w->heap[i], &w->heap[p]))
             break;
         heap_swap(w, p, i);
         i = p;
@@ -92,9 +101,9 @@ static void heap_down(srv_worker *w, int i)
 {
     for (;;) {
         int l = 2 * i + 1, r = l + 1, m = i;
-        if (l < w->nheap && w->heap[l].due < w->heap[m].due)
+        if (l < w->nheap && heap_before(&w->heap[l], &w->heap[m]))
             m = l;
-        if (r < w->nheap && w->heap[r].due < w->heap[m].due)
+        if (r < w->nheap && heap_before(&w->heap[r], &w->heap[m]))
             m = r;
         if (m == i)
             return;
@@ -114,6 +123,7 @@ static int heap_push(srv_worker *w, srv_session *s)
         w->capheap = cap;
     }
     w->heap[w->nheap].due = s->due_ns;
+    w->heap[w->nheap].ord = w->arrivals++;
     w->heap[w->nheap].s = s;
     heap_up(w, w->nheap++);
     return 0;
