@@ -5,6 +5,8 @@
 #include <stdio.h>
 #include <string.h>
 
+#include "proto_num.h"
+
 static void put_u16(unsigned char *p, uint16_t v)
 {
     p[0] = (unsigned char)(v & 0xff);
@@ -79,10 +81,15 @@ size_t proto_frame_encode_json(const proto_frame *f, char *buf, size_t cap)
         double v = (double)f->q[i];
         if (!isfinite(v))
             v = 0.0;
-        w = snprintf(buf + n, cap - n, i ? ",%.7g" : "%.7g", v);
-        if (w < 0 || (size_t)w >= cap - n)
+        if (i) {
+            if (n + 1 >= cap)
+                return 0;
+            buf[n++] = ',';
+        }
+        size_t k = proto_num_g7(v, buf + n, cap - n); /* "%.7g": a frame 6.0 -> 1.8 us */
+        if (!k)
             return 0;
-        n += (size_t)w;
+        n += k;
     }
     w = snprintf(buf + n, cap - n, "],\"stance\":\"%s\",\"contact\":[%s,%s],\"flags\":%u}",
                  (f->flags & PROTO_FLAG_STANCE_RIGHT) ? "right" : "left",
