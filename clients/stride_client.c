@@ -714,7 +714,27 @@ int main(int argc, char **argv)
     memset(&info, 0, sizeof info);
     info.port = CONTEXT_PORT_NO_LISTEN;
     info.protocols = protocols;
-    info.fd_limit_per_thread = (unsigned)opt.nclients + 64;
+    /* lws sizes its fd tables from RLIMIT_NOFILE. Capping them with fd_limit_per_thread
+     * instead makes it find each socket's connection by a linear search over the table, for
+     * every event: 9% of this client's time at 1000 connections (perf). So raise the soft
+     * limit to what the connections need, if it is lower. */
+    struct rlimit rl;
+    rlim_t need = (rlim_t)opt.nclients + 64;
+    if (getrlimit(RLIMIT_NOFILE, &rl) == 0 && rl.rlim_cur != RLIM_INFINITY && rl.rlim_cur < need) {
+        if (rl.rlim_max != RLIM_INFINITY && rl.rlim_max < need) {
+            fprintf(stderr,
+                    "stride-client: %d connections need %llu file descriptors; the hard "
+                    "limit is %llu (ulimit -Hn)\n",
+                    opt.nclients, (unsigned long long)need, (unsigned long long)rl.rlim_max);
+            return 1;
+        }
+        rl.rlim_cur = need;
+        if (setrlimit(RLIMIT_NOFILE, &rl) != 0) {
+            fprintf(stderr, "stride-client: setrlimit(RLIMIT_NOFILE, %llu): %s\n",
+                    (unsigned long long)need, strerror(errno));
+            return 1;
+        }
+    }
     ctx = lws_create_context(&info);
     if (!ctx)
         return 1;
