@@ -892,9 +892,10 @@ static double plant_try(const ctl *c, skel_memo *memo, const double in[SKEL_NDOF
         dof[ad] = c->plant_ankle[side][0];
         dof[ad + 1] = c->plant_ankle[side][1];
     }
-    leg_point_foot_m(memo, dof, side, t);
-    double an[3], hn[3], tn[3];
-    leg_points_m(memo, dof, side, an, hn, tn);
+    /* The foot points come with the ankle solution (a separate leg_points_m cost 2% of a frame). */
+    skel_foot pts;
+    leg_point_foot_pts_m(memo, dof, side, t, &pts);
+    const double *hn = pts.heel;
     double fl = sqrt(fw[0] * fw[0] + fw[2] * fw[2]);
     if (fl < 1e-9)
         return 0.0;

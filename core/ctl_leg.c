@@ -117,7 +117,7 @@ double leg_reach(double dof[SKEL_NDOF], int side, const double target[3], const 
 /* Toe point for ankle angles a (flex, twist) given the tibia's world frame and the ankle, and
  * the toes' local rotation lt (which the ankle angles do not change). */
 static void toe_for(skel_memo *m, double dof[SKEL_NDOF], const leg_idx *l, const skel_pose *p,
-                    const double a[2], const double lt[9], double toe[3])
+                    const double a[2], const double lt[9], skel_foot *f)
 {
     double save0 = dof[l->ankle], save1 = dof[l->ankle + 1];
     dof[l->ankle] = a[0];
@@ -131,9 +131,7 @@ static void toe_for(skel_memo *m, double dof[SKEL_NDOF], const leg_idx *l, const
     for (int k = 0; k < 3; k++)
         q.pos[l->toes][k] = q.pos[l->foot][k] + o[k];
     rot3_mul(q.rot[l->foot], lt, q.rot[l->toes]);
-    skel_foot f;
-    skel_foot_points(&q, l->foot == SKEL_J_FOOT_R ? SKEL_RIGHT : SKEL_LEFT, &f);
-    memcpy(toe, f.toe, sizeof f.toe);
+    skel_foot_points(&q, l->foot == SKEL_J_FOOT_R ? SKEL_RIGHT : SKEL_LEFT, f);
     dof[l->ankle] = save0;
     dof[l->ankle + 1] = save1;
 }
@@ -163,15 +161,18 @@ static void euler_axis_world(skel_memo *m, const double dof[SKEL_NDOF], int j, i
     rot3_apply(P, v, w);
 }
 
-double leg_point_foot_m(skel_memo *m, double dof[SKEL_NDOF], int side, const double toe_target[3])
+double leg_point_foot_pts_m(skel_memo *m, double dof[SKEL_NDOF], int side,
+                            const double toe_target[3], skel_foot *pts)
 {
     leg_idx l = leg_of(side);
     skel_pose p;
     skel_memo_fk_chain(m, dof, l.foot, &p); /* toe_for needs the tibia frame and the ankle */
-    double a[2] = {dof[l.ankle], dof[l.ankle + 1]}, toe[3], err = 0.0, lt[9];
+    double a[2] = {dof[l.ankle], dof[l.ankle + 1]}, err = 0.0, lt[9];
     int axis[2] = {skel_dof(l.ankle)->axis, skel_dof(l.ankle + 1)->axis};
     skel_memo_local_rotation(m, l.toes, dof, lt);
-    toe_for(m, dof, &l, &p, a, lt, toe);
+    skel_foot f;
+    const double *toe = f.toe;
+    toe_for(m, dof, &l, &p, a, lt, &f);
     for (int it = 0; it < 5; it++) {
         double r[3], J[3][2];
         for (int k = 0; k < 3; k++)
@@ -209,7 +210,7 @@ double leg_point_foot_m(skel_memo *m, double dof[SKEL_NDOF], int side, const dou
             break;
         a[0] -= (A11 * g0 - A01 * g1) / det;
         a[1] -= (A00 * g1 - A01 * g0) / det;
-        toe_for(m, dof, &l, &p, a, lt, toe);
+        toe_for(m, dof, &l, &p, a, lt, &f);
     }
     if (isfinite(a[0]) && isfinite(a[1])) {
         dof[l.ankle] = a[0];
@@ -217,10 +218,19 @@ double leg_point_foot_m(skel_memo *m, double dof[SKEL_NDOF], int side, const dou
     } else {
         a[0] = dof[l.ankle];
         a[1] = dof[l.ankle + 1];
-        toe_for(m, dof, &l, &p, a, lt, toe);
+        toe_for(m, dof, &l, &p, a, lt, &f);
     }
+    /* f is the final pose's: the foot and toes transforms toe_for builds are forward
+     * kinematics' own products. */
+    if (pts)
+        *pts = f;
     double r[3] = {toe[0] - toe_target[0], toe[1] - toe_target[1], toe[2] - toe_target[2]};
     return sqrt(r[0] * r[0] + r[1] * r[1] + r[2] * r[2]);
+}
+
+double leg_point_foot_m(skel_memo *m, double dof[SKEL_NDOF], int side, const double toe_target[3])
+{
+    return leg_point_foot_pts_m(m, dof, side, toe_target, NULL);
 }
 
 double leg_point_foot(double dof[SKEL_NDOF], int side, const double toe_target[3])

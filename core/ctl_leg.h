@@ -28,6 +28,10 @@ double leg_point_foot(double dof[SKEL_NDOF], int side, const double toe_target[3
 double leg_reach_m(skel_memo *m, double dof[SKEL_NDOF], int side, const double target[3],
                    const double *pole, double buffer);
 double leg_point_foot_m(skel_memo *m, double dof[SKEL_NDOF], int side, const double toe_target[3]);
+/* leg_point_foot_m that also gives the foot points of the pose it leaves (leg_points_m's, bit
+ * for bit, without the forward kinematics). */
+double leg_point_foot_pts_m(skel_memo *m, double dof[SKEL_NDOF], int side,
+                            const double toe_target[3], skel_foot *pts);
 void leg_points_m(skel_memo *m, const double dof[SKEL_NDOF], int side, double ankle[3],
                   double heel[3], double toe[3]);
 void leg_foot_m(skel_memo *m, const double dof[SKEL_NDOF], int side, double ankle[3],
