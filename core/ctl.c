@@ -903,6 +903,31 @@ static double plant_try(const ctl *c, skel_memo *memo, const double in[SKEL_NDOF
     return ((hn[0] - a[0]) * fw[2] - (hn[2] - a[2]) * fw[0]) / fl;
 }
 
+/* plant_try for the leg in dof (solved by plant_try) turned by h about the hip-target line. */
+static double plant_try_turned(const ctl *c, skel_memo *memo, double dof[SKEL_NDOF], int side,
+                               const double target[3], double h)
+{
+    const double *a = c->lock_ankle[side], *t = c->lock_toe[side];
+    double fw[3] = {t[0] - a[0], 0.0, t[2] - a[2]};
+    int femur = side == SKEL_LEFT ? SKEL_J_FEMUR_L : SKEL_J_FEMUR_R;
+    skel_pose p;
+    skel_memo_fk_chain(memo, dof, femur, &p);
+    double u[3] = {target[0] - p.pos[femur][0], target[1] - p.pos[femur][1],
+                   target[2] - p.pos[femur][2]};
+    double n = sqrt(u[0] * u[0] + u[1] * u[1] + u[2] * u[2]);
+    if (n > 1e-9) {
+        for (int k = 0; k < 3; k++)
+            u[k] /= n;
+        leg_swivel_m(memo, dof, side, u, h);
+    }
+    skel_foot pts;
+    leg_point_foot_pts_m(memo, dof, side, t, &pts);
+    double fl = sqrt(fw[0] * fw[0] + fw[2] * fw[2]);
+    if (fl < 1e-9)
+        return 0.0;
+    return ((pts.heel[0] - a[0]) * fw[2] - (pts.heel[2] - a[2]) * fw[0]) / fl;
+}
+
 /* The planted foot: ankle on target, toe on its lock point, and the heel kept under the
  * locked ankle by swivelling the knee (one damped secant step from the last frame's swivel): ankle
  * and toe alone leave the foot free to roll, which walks its sole sideways. The knee starts
@@ -922,7 +947,12 @@ static void plant_foot(ctl *c, skel_memo *memo, double dof[SKEL_NDOF], int side,
     c->plant_ankle_ok[side] = 1;
     if (fabs(e0) < 5e-4)
         return;
-    double e1 = plant_try(c, memo, in, d1, side, target, phi0 + h, p1);
+    /* The slope's try: try 0's leg turned rigidly by h about the hip-target line (what the
+     * two-bone IK gives for the turned pole), the ankle re-aimed at the toe. A full re-solve
+     * cost 5% of a frame more; the shipped scripts' BVH values moved by 1e-8 at most (the
+     * last digit written) and no metric changed. */
+    memcpy(d1, dof, sizeof d1);
+    double e1 = plant_try_turned(c, memo, d1, side, target, h);
     /* A damped secant step: where the heel hardly answers the swivel (late in the stance the
      * miss's slope passes through zero), the plain secant step blew up and swung the knee out
      * by a radian and back within five frames to chase a millimetre. */

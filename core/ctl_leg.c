@@ -106,6 +106,25 @@ double leg_reach_m(skel_memo *m, double dof[SKEL_NDOF], int side, const double t
     return err;
 }
 
+void leg_swivel_m(skel_memo *m, double dof[SKEL_NDOF], int side, const double u[3], double angle)
+{
+    leg_idx l = leg_of(side);
+    skel_pose p;
+    skel_memo_fk_chain(m, dof, l.femur, &p);
+    double ca = cos(angle), sa = sin(angle), wf[9], pt[9], loc[9];
+    for (int c = 0; c < 3; c++) {
+        double v[3] = {p.rot[l.femur][c], p.rot[l.femur][3 + c], p.rot[l.femur][6 + c]};
+        double d = u[0] * v[0] + u[1] * v[1] + u[2] * v[2];
+        double cr[3] = {u[1] * v[2] - u[2] * v[1], u[2] * v[0] - u[0] * v[2],
+                        u[0] * v[1] - u[1] * v[0]};
+        for (int k = 0; k < 3; k++)
+            wf[3 * k + c] = v[k] * ca + cr[k] * sa + u[k] * d * (1.0 - ca);
+    }
+    transpose(p.rot[SKEL_J_ROOT], pt);
+    rot3_mul(pt, wf, loc);
+    set_joint_from_rotation(m, dof, l.femur, loc);
+}
+
 double leg_reach(double dof[SKEL_NDOF], int side, const double target[3], const double *pole,
                  double buffer)
 {

@@ -28,6 +28,9 @@ double leg_point_foot(double dof[SKEL_NDOF], int side, const double toe_target[3
 double leg_reach_m(skel_memo *m, double dof[SKEL_NDOF], int side, const double target[3],
                    const double *pole, double buffer);
 double leg_point_foot_m(skel_memo *m, double dof[SKEL_NDOF], int side, const double toe_target[3]);
+/* Turns the whole leg of `side` rigidly by angle about the unit axis u through the hip (world):
+ * only the hip's angles change. */
+void leg_swivel_m(skel_memo *m, double dof[SKEL_NDOF], int side, const double u[3], double angle);
 /* leg_point_foot_m that also gives the foot points of the pose it leaves (leg_points_m's, bit
  * for bit, without the forward kinematics). */
 double leg_point_foot_pts_m(skel_memo *m, double dof[SKEL_NDOF], int side,

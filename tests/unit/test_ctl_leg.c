@@ -1,6 +1,7 @@
 /* test_ctl_leg.c - the controller's leg IK on joint angles: the ankle reaches its target
  * exactly, only the leg's DOFs move, out-of-reach targets are clamped, the 2-DOF ankle puts
- * the toe point back where a known pose had it, the knee direction is off the leg line. */
+ * the toe point back where a known pose had it (and hands out leg_points_m's foot points), the
+ * knee direction is off the leg line, a swivel turns the leg rigidly about its axis. */
 #include <math.h>
 #include <string.h>
 
@@ -126,11 +127,82 @@ static void test_knee_dir_perpendicular(void)
     CHECK(kd[2] > 0.0);                                                /* and points forward */
 }
 
+static void test_point_foot_pts_are_leg_points(void)
+{
+    for (int side = 0; side < 2; side++) {
+        double dof[SKEL_NDOF], an[3], hn[3], tn[3], t[3];
+        pose(dof);
+        leg_foot(dof, side, an, t);
+        t[0] += 0.02;
+        t[1] -= 0.01;
+        skel_memo m;
+        skel_memo_init(&m);
+        skel_foot f;
+        leg_point_foot_pts_m(&m, dof, side, t, &f);
+        leg_points(dof, side, an, hn, tn);
+        CHECK(memcmp(f.ankle, an, sizeof an) == 0);
+        CHECK(memcmp(f.heel, hn, sizeof hn) == 0);
+        CHECK(memcmp(f.toe, tn, sizeof tn) == 0);
+    }
+}
+
+/* Rodrigues, as the test's own reference. */
+static void turn(const double v[3], const double u[3], double a, double out[3])
+{
+    double d = u[0] * v[0] + u[1] * v[1] + u[2] * v[2];
+    double cr[3] = {u[1] * v[2] - u[2] * v[1], u[2] * v[0] - u[0] * v[2],
+                    u[0] * v[1] - u[1] * v[0]};
+    for (int k = 0; k < 3; k++)
+        out[k] = v[k] * cos(a) + cr[k] * sin(a) + u[k] * d * (1.0 - cos(a));
+}
+
+static void test_swivel_is_rigid(void)
+{
+    int femur[2] = {SKEL_J_FEMUR_L, SKEL_J_FEMUR_R}, tibia[2] = {SKEL_J_TIBIA_L, SKEL_J_TIBIA_R};
+    int foot[2] = {SKEL_J_FOOT_L, SKEL_J_FOOT_R}, toes[2] = {SKEL_J_TOES_L, SKEL_J_TOES_R};
+    for (int side = 0; side < 2; side++) {
+        double dof[SKEL_NDOF], before[SKEL_NDOF];
+        pose(dof);
+        dof[SKEL_ROOT_YAW] = 0.4;
+        memcpy(before, dof, sizeof before);
+        skel_pose p, q;
+        skel_fk(dof, &p);
+        const double *h = p.pos[femur[side]];
+        double u[3], n = 0.0;
+        for (int k = 0; k < 3; k++) {
+            u[k] = p.pos[foot[side]][k] - h[k];
+            n += u[k] * u[k];
+        }
+        for (int k = 0; k < 3; k++)
+            u[k] /= sqrt(n);
+        skel_memo m;
+        skel_memo_init(&m);
+        leg_swivel_m(&m, dof, side, u, 0.3);
+        skel_fk(dof, &q);
+        int js[3] = {tibia[side], foot[side], toes[side]};
+        for (int i = 0; i < 3; i++) {
+            double v[3], w[3];
+            for (int k = 0; k < 3; k++)
+                v[k] = p.pos[js[i]][k] - h[k];
+            turn(v, u, 0.3, w);
+            for (int k = 0; k < 3; k++)
+                w[k] += h[k];
+            CHECK(dist(w, q.pos[js[i]]) < 1e-12);
+        }
+        int changed = 0;
+        for (int d = 0; d < SKEL_NDOF; d++)
+            changed += dof[d] != before[d];
+        CHECK(changed >= 1 && changed <= 3); /* the hip's angles only */
+    }
+}
+
 int main(void)
 {
     RUN(test_reach_exact_and_local);
     RUN(test_reach_with_pole_and_clamp);
     RUN(test_point_foot_recovers_ankle);
     RUN(test_knee_dir_perpendicular);
+    RUN(test_point_foot_pts_are_leg_points);
+    RUN(test_swivel_is_rigid);
     return test_summary();
 }
