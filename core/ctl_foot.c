@@ -142,7 +142,7 @@ double foot_toe_reach(void)
 {
     double dof[SKEL_NDOF] = {0};
     skel_pose p;
-    skel_fk(dof, &p);
+    skel_fk_chain(dof, SKEL_J_TOES_L, &p); /* the foot's chain only: a full skel_fk cost 3.6x */
     skel_foot f;
     skel_foot_points(&p, SKEL_LEFT, &f);
     double d2 = 0.0;
