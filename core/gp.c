@@ -696,9 +696,11 @@ st_status gp_rbf_grad(const double *kinv, const double *t, const double *e, size
 }
 
 /* k against every training point, four points per step (the same operations per lane as the scalar
- * tail, so the same bits); Q > 0 fixes the latent dimension at compile time. */
+ * tail, so the same bits); Q > 0 fixes the latent dimension at compile time. With KEEP, rs and ls
+ * also get each point's squared distance and dot product (gp_kvec_keep). */
 GP__INLINE void gp__kvec_impl(const double *xs, const double *x, size_t ldx, size_t n, size_t q,
-                              double c, double amp, double a_lin, double *k, size_t Q)
+                              double c, double amp, double a_lin, double *k, size_t Q, int KEEP,
+                              double *rs, double *ls)
 {
     if (Q)
         q = Q;
@@ -711,6 +713,10 @@ GP__INLINE void gp__kvec_impl(const double *xs, const double *x, size_t ldx, siz
             r += diff * diff;
             lin += xs[d] * xi;
         }
+        if (KEEP) {
+            gp__store(rs + i, r);
+            gp__store(ls + i, lin);
+        }
         gp__store(k + i, gp__exp4(c * r) * amp + a_lin * lin);
     }
     for (; i < n; i++) {
@@ -721,29 +727,67 @@ GP__INLINE void gp__kvec_impl(const double *xs, const double *x, size_t ldx, siz
             r += diff * diff;
             lin += xs[d] * xi;
         }
+        if (KEEP) {
+            rs[i] = r;
+            ls[i] = lin;
+        }
         k[i] = gp__exp1(c * r) * amp + a_lin * lin;
     }
 }
 
-#define GP__KVEC_Q()                                                                               \
+/* The last step of gp__kvec_impl from kept distances and dot products. */
+GP__INLINE void gp__kvec_dist_impl(const double *rs, const double *ls, size_t n, double c,
+                                   double amp, double a_lin, double *k)
+{
+    size_t i = 0;
+    for (; i + 4 <= n; i += 4)
+        gp__store(k + i, gp__exp4(c * gp__load(rs + i)) * amp + a_lin * gp__load(ls + i));
+    for (; i < n; i++)
+        k[i] = gp__exp1(c * rs[i]) * amp + a_lin * ls[i];
+}
+
+#define GP__KVEC_Q(KEEP)                                                                           \
     do {                                                                                           \
         if (q == 4)                                                                                \
-            gp__kvec_impl(xs, x, ldx, n, q, c, amp, a_lin, k, 4);                                  \
+            gp__kvec_impl(xs, x, ldx, n, q, c, amp, a_lin, k, 4, KEEP, rs, ls);                    \
         else                                                                                       \
-            gp__kvec_impl(xs, x, ldx, n, q, c, amp, a_lin, k, 0);                                  \
+            gp__kvec_impl(xs, x, ldx, n, q, c, amp, a_lin, k, 0, KEEP, rs, ls);                    \
     } while (0)
 
 static void gp__kvec_generic(const double *xs, const double *x, size_t ldx, size_t n, size_t q,
-                             double c, double amp, double a_lin, double *k)
+                             double c, double amp, double a_lin, double *k, double *rs, double *ls)
 {
-    GP__KVEC_Q();
+    if (rs)
+        GP__KVEC_Q(1);
+    else
+        GP__KVEC_Q(0);
+}
+
+static void gp__kvec_dist_generic(const double *rs, const double *ls, size_t n, double c,
+                                  double amp, double a_lin, double *k)
+{
+    gp__kvec_dist_impl(rs, ls, n, c, amp, a_lin, k);
 }
 
 #if GP__HAVE_SIMD
 GP__AVX2 static void gp__kvec_avx2(const double *xs, const double *x, size_t ldx, size_t n,
                                    size_t q, double c, double amp, double a_lin, double *k)
 {
-    GP__KVEC_Q();
+    double *rs = NULL, *ls = NULL;
+    GP__KVEC_Q(0);
+}
+
+GP__AVX2 static void gp__kvec_keep_avx2(const double *xs, const double *x, size_t ldx, size_t n,
+                                        size_t q, double c, double amp, double a_lin, double *k,
+                                        double *rs, double *ls)
+{
+    GP__KVEC_Q(1);
+}
+
+GP__AVX2 static void gp__kvec_dist_avx2(const double *rs, const double *ls, size_t n, double c,
+                                        double amp, double a_lin, double *k)
+{
+    gp__kvec_dist_impl(rs, ls, n, c, amp, a_lin, k);
 }
 #endif
 
@@ -757,7 +801,33 @@ void gp_kvec(const double *xs, const double *x, size_t ldx, size_t n, size_t q, 
         return;
     }
 #endif
-    gp__kvec_generic(xs, x, ldx, n, q, c, amp, a_lin, k);
+    gp__kvec_generic(xs, x, ldx, n, q, c, amp, a_lin, k, NULL, NULL);
+}
+
+void gp_kvec_keep(const double *xs, const double *x, size_t ldx, size_t n, size_t q, double gamma,
+                  double amp, double a_lin, double *k, double *r, double *lin)
+{
+    double c = -0.5 * gamma;
+#if GP__HAVE_SIMD
+    if (gp__best() >= GP_ISA_AVX2) {
+        gp__kvec_keep_avx2(xs, x, ldx, n, q, c, amp, a_lin, k, r, lin);
+        return;
+    }
+#endif
+    gp__kvec_generic(xs, x, ldx, n, q, c, amp, a_lin, k, r, lin);
+}
+
+void gp_kvec_dist(const double *r, const double *lin, size_t n, double gamma, double amp,
+                  double a_lin, double *k)
+{
+    double c = -0.5 * gamma;
+#if GP__HAVE_SIMD
+    if (gp__best() >= GP_ISA_AVX2) {
+        gp__kvec_dist_avx2(r, lin, n, c, amp, a_lin, k);
+        return;
+    }
+#endif
+    gp__kvec_dist_generic(r, lin, n, c, amp, a_lin, k);
 }
 
 void gp_kvec_grad(const double *xs, const double *x, size_t ldx, size_t n, size_t q, double gamma,

@@ -102,6 +102,14 @@ st_status gp_rbf_grad_isa(gp_isa isa, const double *kinv, const double *t, const
 void gp_kvec(const double *xs, const double *x, size_t ldx, size_t n, size_t q, double gamma,
              double amp, double a_lin, double *k);
 
+/* gp_kvec that also keeps r_i = |xs - x_i|^2 and lin_i = xs.x_i (n each), and the vector from
+ * kept ones: k_i = amp exp(-gamma/2 r_i) + a_lin lin_i, bit for bit gp_kvec's. Another kernel
+ * at the same point (another gamma, a subset of the points) then skips the distances. */
+void gp_kvec_keep(const double *xs, const double *x, size_t ldx, size_t n, size_t q, double gamma,
+                  double amp, double a_lin, double *k, double *r, double *lin);
+void gp_kvec_dist(const double *r, const double *lin, size_t n, double gamma, double amp,
+                  double a_lin, double *k);
+
 /* Derivative of that vector with respect to xs: dk (n x q, column-major, ld n) with
  *   dk_ik = -gamma (xs_k - x_ik) * rbf_i + a_lin x_ik,  rbf_i = amp exp(-gamma/2 |xs - x_i|^2). */
 void gp_kvec_grad(const double *xs, const double *x, size_t ldx, size_t n, size_t q, double gamma,

@@ -18,6 +18,11 @@ struct gpdm_ws {
     double *h;                /* q x q */
     double *g, *gt, *xt, *dx; /* q */
     double s2;                /* sigma_Y^2 (floored) of the last gpdm_ik_value */
+    /* gpdm_f's squared distances and dot products to the n training points (nmax each), and
+     * the point and model they are for (kmodel NULL: none): gpdm_g at the same point, as the
+     * rollout asks next, takes its kernel vector from them (exactly: X_in is rows of X). */
+    double *kr, *klin, *kx;
+    const gpdm_model *kmodel;
 };
 
 static void *gpdm__calloc(size_t a, size_t b)
@@ -228,6 +233,9 @@ void gpdm_ws_free(gpdm_ws *ws)
     free(ws->gt);
     free(ws->xt);
     free(ws->dx);
+    free(ws->kr);
+    free(ws->klin);
+    free(ws->kx);
     free(ws);
 }
 
@@ -253,8 +261,11 @@ st_status gpdm_ws_create(const gpdm_model *m, gpdm_ws **out)
     ws->gt = gpdm__calloc(q, 1);
     ws->xt = gpdm__calloc(q, 1);
     ws->dx = gpdm__calloc(q, 1);
+    ws->kr = gpdm__calloc(nmax, 1);
+    ws->klin = gpdm__calloc(nmax, 1);
+    ws->kx = gpdm__calloc(q, 1);
     if (!ws->k || !ws->v || !ws->u || !ws->dk || !ws->jac || !ws->f || !ws->r || !ws->h || !ws->g ||
-        !ws->gt || !ws->xt || !ws->dx) {
+        !ws->gt || !ws->xt || !ws->dx || !ws->kr || !ws->klin || !ws->kx) {
         gpdm_ws_free(ws);
         return ST_ENOMEM;
     }
@@ -271,7 +282,9 @@ st_status gpdm_f(const gpdm_model *m, const double *x, double *y, double *var, g
 {
     if (!gpdm__ws_fits(m, ws))
         return ST_EINVAL;
-    gp_kvec(x, m->x, m->n, m->n, m->q, m->hyp.fy.gamma, 1.0, 0.0, ws->k);
+    gp_kvec_keep(x, m->x, m->n, m->n, m->q, m->hyp.fy.gamma, 1.0, 0.0, ws->k, ws->kr, ws->klin);
+    memcpy(ws->kx, x, m->q * sizeof *x);
+    ws->kmodel = m;
     st_status st = gp_mean(m->py, m->n, m->n, m->d, ws->k, y);
     if (st != ST_OK)
         return st;
@@ -290,12 +303,35 @@ st_status gpdm_f_jacobian(const gpdm_model *m, const double *x, double *jac, gpd
     return mat_gemm(1, 0, m->d, m->q, m->n, 1.0, m->py, m->n, ws->dk, m->n, 0.0, jac, m->d);
 }
 
+/* k_X(x) into ws->k from gpdm_f's distances, if they are for x on this model; 0 if not. The
+ * dynamics inputs are each clip's frames but its last (gpdm_pairs), so X_in is X in nseg runs.
+ * Saves the distance pass over the m points: 20% of gpdm_g (keeping them costs gpdm_f 1.4%). */
+static int gpdm__kvec_kept(const gpdm_model *m, const double *x, gpdm_ws *ws)
+{
+    if (ws->kmodel != m || memcmp(ws->kx, x, m->q * sizeof *x) != 0)
+        return 0;
+    const gp_fx_hyp *h = &m->hyp.fx;
+    size_t a = 0;
+    for (size_t s = 0; s < m->nseg; s++) {
+        size_t t0 = m->starts[s], t1 = s + 1 < m->nseg ? m->starts[s + 1] : m->n;
+        if (t1 - t0 < 2)
+            continue;
+        size_t len = t1 - t0 - 1;
+        if (a + len > m->m || m->tin[a] != t0 || m->tin[a + len - 1] != t1 - 2)
+            return 0; /* not the runs gpdm_pairs makes (cannot happen for a built model) */
+        gp_kvec_dist(ws->kr + t0, ws->klin + t0, len, h->gamma, h->a_rbf, h->a_lin, ws->k + a);
+        a += len;
+    }
+    return a == m->m;
+}
+
 st_status gpdm_g(const gpdm_model *m, const double *x, double *xn, double *var, gpdm_ws *ws)
 {
     if (!gpdm__ws_fits(m, ws))
         return ST_EINVAL;
     const gp_fx_hyp *h = &m->hyp.fx;
-    gp_kvec(x, m->xin, m->m, m->m, m->q, h->gamma, h->a_rbf, h->a_lin, ws->k);
+    if (!gpdm__kvec_kept(m, x, ws))
+        gp_kvec(x, m->xin, m->m, m->m, m->q, h->gamma, h->a_rbf, h->a_lin, ws->k);
     st_status st = gp_mean(m->px, m->m, m->m, m->q, ws->k, xn);
     if (st != ST_OK || !var)
         return st;

@@ -79,7 +79,9 @@ st_status gpdm_model_build(const gpdm_data *raw, size_t q, const double *x, cons
 st_status gpdm_model_set_layout(gpdm_model *m, const char *layout);
 st_status gpdm_model_set_clips(gpdm_model *m, const gpdm_clip_id *clips, size_t nclips);
 
-/* Per-caller scratch for prediction. */
+/* Per-caller scratch for prediction. It remembers gpdm_f's last point and model, for gpdm_g at
+ * the same point (a pointer compare): use a workspace with one model, or with a new one only
+ * after gpdm_f on it. */
 typedef struct gpdm_ws gpdm_ws;
 st_status gpdm_ws_create(const gpdm_model *m, gpdm_ws **out);
 void gpdm_ws_free(gpdm_ws *ws);

@@ -275,6 +275,32 @@ static void test_prediction(void)
 
 /* Every instruction set gives the same bits as the generic code: kernel builds and the
  * gradient pass, for sizes around the vector widths (tails of 0..7 rows) and several q. */
+/* gp_kvec_keep's vector and its kept distances: gp_kvec's bits, also for another gamma on any
+ * run of the points (gp_kvec_dist from an unaligned start). */
+static void test_kvec_keep_same_bits(void)
+{
+    enum { NMAX = 29, QMAX = 5 };
+    double x[NMAX * QMAX], xs[QMAX], k0[NMAX], k1[NMAX], r[NMAX], lin[NMAX];
+    int same = 1;
+    for (size_t q = 1; q <= QMAX; q++)
+        for (size_t n = 1; n <= NMAX; n++) {
+            for (size_t i = 0; i < n * q; i++)
+                x[i] = sin(0.77 * (double)i + 0.3 * (double)q) * 1.5;
+            for (size_t c = 0; c < q; c++)
+                xs[c] = cos(0.5 * (double)c + (double)n);
+            gp_kvec(xs, x, n, n, q, 0.9, 1.0, 0.0, k0);
+            gp_kvec_keep(xs, x, n, n, q, 0.9, 1.0, 0.0, k1, r, lin);
+            same &= memcmp(k0, k1, n * sizeof k0[0]) == 0;
+            for (size_t a = 0; a < n; a++) {
+                size_t len = n - a;
+                gp_kvec(xs, x + a, n, len, q, 0.4, 0.6, 0.8, k0);
+                gp_kvec_dist(r + a, lin + a, len, 0.4, 0.6, 0.8, k1);
+                same &= memcmp(k0, k1, len * sizeof k0[0]) == 0;
+            }
+        }
+    CHECK(same);
+}
+
 static void test_isa_same_bits(void)
 {
     enum { NMAX = 29, QMAX = 5 };
@@ -344,6 +370,7 @@ int main(void)
     RUN(test_kernel_gradient);
     RUN(test_exp);
     RUN(test_isa_same_bits);
+    RUN(test_kvec_keep_same_bits);
     RUN(test_prediction);
     return test_summary();
 }

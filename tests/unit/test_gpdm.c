@@ -419,6 +419,37 @@ static void test_prediction_oracle(void)
     gpdm_model_free(m);
 }
 
+/* gpdm_g right after gpdm_f at the same point takes the kernel vector from f's distances: the
+ * same bits as on a fresh workspace, at training points (clip ends included) and between. */
+static void test_g_after_f_same_bits(void)
+{
+    tiny_set t;
+    tiny_make(&t);
+    double w1[TINY_D] = {1, 1, 1, 1, 1};
+    gpdm_model *m = tiny_model(&t, w1);
+    gpdm_ws *ws = NULL, *fresh = NULL;
+    CHECK(m != NULL);
+    if (!m || gpdm_ws_create(m, &ws) != ST_OK || gpdm_ws_create(m, &fresh) != ST_OK) {
+        gpdm_ws_free(ws);
+        gpdm_model_free(m);
+        CHECK(0);
+        return;
+    }
+    CHECK(m->nseg >= 2); /* several runs of X_in */
+    for (size_t i = 0; i < m->n; i++) {
+        double x[2] = {m->x[i] + 0.01 * (double)(i % 3), m->x[i + m->n]}, y[TINY_D], a[2], b[2];
+        double va, vb;
+        CHECK_EQ_INT(gpdm_f(m, x, y, NULL, ws), ST_OK);
+        CHECK_EQ_INT(gpdm_g(m, x, a, &va, ws), ST_OK);
+        CHECK_EQ_INT(gpdm_g(m, x, b, &vb, fresh), ST_OK);
+        CHECK(memcmp(a, b, sizeof a) == 0);
+        CHECK(memcmp(&va, &vb, sizeof va) == 0);
+    }
+    gpdm_ws_free(fresh);
+    gpdm_ws_free(ws);
+    gpdm_model_free(m);
+}
+
 static void test_style_ik_oracle(void)
 {
     tiny_set t;
@@ -644,6 +675,7 @@ int main(void)
     RUN(test_theta_clamp);
     RUN(test_bad_data_rejected);
     RUN(test_prediction_oracle);
+    RUN(test_g_after_f_same_bits);
     RUN(test_style_ik_oracle);
     RUN(test_nearest_frame_blocks);
     RUN(test_pca_init);
