@@ -145,12 +145,19 @@ static double smooth01(double u)
 /* An offset that starts at p with rate v and dies out critically damped:
  * f(t) = (p + (v + p/tau) t) e^(-t/tau); *df gets f'(t). Matching both value and rate at a
  * seam keeps the motion C1 there (inertialization); a plain exponential jumps the rate. */
-static double inert(double p, double v, double t, double tau, double *df)
+/* inert with e = exp(-t / tau) given: the blends of all FEAT_DIM features share it (their exps
+ * were 1.8% of a frame). */
+static double inert_e(double p, double v, double t, double tau, double e, double *df)
 {
-    double e = exp(-t / tau), a = v + p / tau;
+    double a = v + p / tau;
     if (df)
         *df = (v - a * t / tau) * e;
     return (p + a * t) * e;
+}
+
+static double inert(double p, double v, double t, double tau, double *df)
+{
+    return inert_e(p, v, t, tau, exp(-t / tau), df);
 }
 
 static double model_fps_of(const gpdm_model *m)
@@ -738,8 +745,9 @@ static void end_of_step(const ctl *c, double end[FEAT_DIM], double endv[FEAT_DIM
 static void carry_blend(ctl *c, const double end[FEAT_DIM], const double endv[FEAT_DIM],
                         double t_old)
 {
+    double e = exp(-t_old / ctl_blend_tau);
     for (int d = 0; d < FEAT_DIM; d++) {
-        double df, f = inert(c->blend[d], c->blend_v[d], t_old, ctl_blend_tau, &df);
+        double df, f = inert_e(c->blend[d], c->blend_v[d], t_old, ctl_blend_tau, e, &df);
         double v0 = (c->step.feat[1][d] - c->step.feat[0][d]) * c->sh->model_fps;
         c->blend[d] = end[d] + f - c->step.feat[0][d];
         c->blend_v[d] = endv[d] + df - v0;
@@ -1086,8 +1094,9 @@ static void synthesize(ctl *c, double dt, ctl_frame *out)
         memcpy(f, c->sh->start_feat, sizeof f);
     } else {
         interp_feat(c, u, f);
+        double e = exp(-c->m.t / ctl_blend_tau);
         for (int d = 0; d < FEAT_DIM; d++)
-            f[d] += inert(c->blend[d], c->blend_v[d], c->m.t, ctl_blend_tau, NULL);
+            f[d] += inert_e(c->blend[d], c->blend_v[d], c->m.t, ctl_blend_tau, e, NULL);
     }
     feat_frame_to_dof(f, com[0], com[2], c->h.yaw, dof);
     dof[SKEL_ROOT_Y] = com[1];
@@ -1278,8 +1287,9 @@ static st_status step_gpdm_only(ctl *c, double dt, ctl_frame *out)
     heading_step(&c->h);
     double f[FEAT_DIM];
     interp_feat(c, u, f);
+    double e = exp(-c->m.t / ctl_blend_tau);
     for (int d = 0; d < FEAT_DIM; d++)
-        f[d] += inert(c->blend[d], c->blend_v[d], c->m.t, ctl_blend_tau, NULL);
+        f[d] += inert_e(c->blend[d], c->blend_v[d], c->m.t, ctl_blend_tau, e, NULL);
     double yaw = c->h.yaw;
     c->gx += dt * (f[FEAT_VEL_FWD] * sin(yaw) + f[FEAT_VEL_LAT] * cos(yaw));
     c->gz += dt * (f[FEAT_VEL_FWD] * cos(yaw) - f[FEAT_VEL_LAT] * sin(yaw));
