@@ -73,8 +73,8 @@ double leg_reach_m(skel_memo *m, double dof[SKEL_NDOF], int side, const double t
         if (err < 1e-6)
             break;
         ik_result r;
-        if (ik_two_bone(p.pos[l.femur], p.pos[l.tibia], p.pos[l.foot], target, pole, buffer, &r) !=
-            0)
+        if (ik_two_bone_rot(p.pos[l.femur], p.pos[l.tibia], p.pos[l.foot], target, pole, buffer,
+                            &r) != 0)
             break;
         double keep[4] = {dof[l.hip], dof[l.hip + 1], dof[l.hip + 2], dof[l.knee]};
         /* New world rotations: femur' = r_hip femur, tibia' = r_knee r_hip tibia. Local ones

@@ -96,8 +96,9 @@ void ik_rotation_between(const double a[3], const double b[3], double r[9])
     frame_map(a, pa, b, pb, r);
 }
 
-int ik_two_bone(const double hip[3], const double knee[3], const double ankle[3],
-                const double target[3], const double pole[3], double buffer, ik_result *out)
+static int two_bone(const double hip[3], const double knee[3], const double ankle[3],
+                    const double target[3], const double pole[3], double buffer, int delta,
+                    ik_result *out)
 {
     double thigh[3], shin[3], leg[3], t[3];
     sub3(knee, hip, thigh);
@@ -157,6 +158,9 @@ int ik_two_bone(const double hip[3], const double knee[3], const double ankle[3]
     unit3(s0);
     unit3(s1);
     ik_rotation_between(s0, s1, out->r_knee);
+    out->knee_delta = 0.0;
+    if (!delta)
+        return 0;
     /* Interior bend = pi - angle between thigh and shin directions. */
     double old_c = dot3(thigh, shin) / (l1 * l2);
     double new_c = (d * d - l1 * l1 - l2 * l2) / (2.0 * l1 * l2);
@@ -164,4 +168,16 @@ int ik_two_bone(const double hip[3], const double knee[3], const double ankle[3]
     new_c = new_c > 1.0 ? 1.0 : (new_c < -1.0 ? -1.0 : new_c);
     out->knee_delta = acos(new_c) - acos(old_c);
     return 0;
+}
+
+int ik_two_bone(const double hip[3], const double knee[3], const double ankle[3],
+                const double target[3], const double pole[3], double buffer, ik_result *out)
+{
+    return two_bone(hip, knee, ankle, target, pole, buffer, 1, out);
+}
+
+int ik_two_bone_rot(const double hip[3], const double knee[3], const double ankle[3],
+                    const double target[3], const double pole[3], double buffer, ik_result *out)
+{
+    return two_bone(hip, knee, ankle, target, pole, buffer, 0, out);
 }

@@ -28,6 +28,11 @@ typedef struct ik_result {
 int ik_two_bone(const double hip[3], const double knee[3], const double ankle[3],
                 const double target[3], const double pole[3], double buffer, ik_result *out);
 
+/* ik_two_bone without knee_delta (left 0): the leg IK needs the rotations only, and the two
+ * acos were 18% of the solve. */
+int ik_two_bone_rot(const double hip[3], const double knee[3], const double ankle[3],
+                    const double target[3], const double pole[3], double buffer, ik_result *out);
+
 /* The rotation (row-major) taking unit vector a to unit vector b about their common normal. */
 void ik_rotation_between(const double a[3], const double b[3], double r[9]);
 

@@ -1,6 +1,7 @@
 /* test_ik.c - two-bone IK: exact ankle, bone lengths, pole side, reach clamp, rotations. */
 #include <math.h>
 #include <stdint.h>
+#include <string.h>
 
 #include "ik.h"
 #include "test.h"
@@ -126,6 +127,26 @@ static void test_straight_leg(void)
     CHECK_EQ_INT(ik_two_bone(hip, hip, ankle, tgt, pole, 0.0, &r), -1);
 }
 
+/* ik_two_bone_rot: ik_two_bone's result bit for bit, knee_delta aside. */
+static void test_rot_variant_same_bits(void)
+{
+    const double targets[3][3] = {{0.1, 0.2, 0.15}, {0.0, -0.1, 0.05}, {0.3, -2.0, 0.1}};
+    const double pole[3] = {0.0, 0.0, 1.0};
+    for (int i = 0; i < 3; i++)
+        for (int p = 0; p < 2; p++) {
+            ik_result a, b;
+            CHECK_EQ_INT(ik_two_bone(HIP, KNEE, ANKLE, targets[i], p ? pole : NULL, 0.015, &a), 0);
+            CHECK_EQ_INT(ik_two_bone_rot(HIP, KNEE, ANKLE, targets[i], p ? pole : NULL, 0.015, &b),
+                         0);
+            a.knee_delta = b.knee_delta = 0.0;
+            CHECK(memcmp(a.knee, b.knee, sizeof a.knee) == 0);
+            CHECK(memcmp(a.ankle, b.ankle, sizeof a.ankle) == 0);
+            CHECK(memcmp(a.r_hip, b.r_hip, sizeof a.r_hip) == 0);
+            CHECK(memcmp(a.r_knee, b.r_knee, sizeof a.r_knee) == 0);
+            CHECK_EQ_INT(a.clamped, b.clamped);
+        }
+}
+
 static void test_rotation_between(void)
 {
     double a[3] = {1, 0, 0}, b[3] = {0, 0.6, 0.8}, r[9], o[3];
@@ -147,5 +168,6 @@ int main(void)
     RUN(test_reach_clamp);
     RUN(test_straight_leg);
     RUN(test_rotation_between);
+    RUN(test_rot_variant_same_bits);
     return test_summary();
 }
