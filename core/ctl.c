@@ -761,7 +761,8 @@ static st_status do_switch(ctl *c, const double last_dof[SKEL_NDOF])
     double a[3], t[3];
     leg_foot(last_dof, st, a, t);
     double p[3] = {a[0], ground(c, a[0], a[2]), a[2]};
-    flat_foot_at(p, foot_yaw(last_dof, st), c->lock_ankle[st], c->lock_toe[st]);
+    /* foot_yaw(last_dof, st), from the points at hand */
+    flat_foot_at(p, heading_of(t[0] - a[0], t[2] - a[2]), c->lock_ankle[st], c->lock_toe[st]);
     ipm_set_next(&c->m, p);
     double end[FEAT_DIM], endv[FEAT_DIM], t_old = c->m.t;
     end_of_step(c, end, endv);
