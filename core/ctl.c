@@ -146,12 +146,19 @@ static double smooth01(double u)
 /* An offset that starts at p with rate v and dies out critically damped:
  * f(t) = (p + (v + p/tau) t) e^(-t/tau); *df gets f'(t). Matching both value and rate at a
  * seam keeps the motion C1 there (inertialization); a plain exponential jumps the rate. */
-static double inert(double p, double v, double t, double tau, double *df)
+/* inert with e = exp(-t / tau) given: the blends of all FEAT_DIM features share it (their exps
+ * were 1.8% of a frame). */
+static double inert_e(double p, double v, double t, double tau, double e, double *df)
 {
-    double e = exp(-t / tau), a = v + p / tau;
+    double a = v + p / tau;
     if (df)
         *df = (v - a * t / tau) * e;
     return (p + a * t) * e;
+}
+
+static double inert(double p, double v, double t, double tau, double *df)
+{
+    return inert_e(p, v, t, tau, exp(-t / tau), df);
 }
 
 static double model_fps_of(const gpdm_model *m)
@@ -739,8 +746,9 @@ static void end_of_step(const ctl *c, double end[FEAT_DIM], double endv[FEAT_DIM
 static void carry_blend(ctl *c, const double end[FEAT_DIM], const double endv[FEAT_DIM],
                         double t_old)
 {
+    double e = exp(-t_old / ctl_blend_tau);
     for (int d = 0; d < FEAT_DIM; d++) {
-        double df, f = inert(c->blend[d], c->blend_v[d], t_old, ctl_blend_tau, &df);
+        double df, f = inert_e(c->blend[d], c->blend_v[d], t_old, ctl_blend_tau, e, &df);
         double v0 = (c->step.feat[1][d] - c->step.feat[0][d]) * c->sh->model_fps;
         c->blend[d] = end[d] + f - c->step.feat[0][d];
         c->blend_v[d] = endv[d] + df - v0;
@@ -754,7 +762,8 @@ static st_status do_switch(ctl *c, const double last_dof[SKEL_NDOF])
     double a[3], t[3];
     leg_foot(last_dof, st, a, t);
     double p[3] = {a[0], ground(c, a[0], a[2]), a[2]};
-    flat_foot_at(p, foot_yaw(last_dof, st), c->lock_ankle[st], c->lock_toe[st]);
+    /* foot_yaw(last_dof, st), from the points at hand */
+    flat_foot_at(p, heading_of(t[0] - a[0], t[2] - a[2]), c->lock_ankle[st], c->lock_toe[st]);
     ipm_set_next(&c->m, p);
     double end[FEAT_DIM], endv[FEAT_DIM], t_old = c->m.t;
     end_of_step(c, end, endv);
@@ -893,14 +902,47 @@ static double plant_try(const ctl *c, skel_memo *memo, const double in[SKEL_NDOF
         dof[ad] = c->plant_ankle[side][0];
         dof[ad + 1] = c->plant_ankle[side][1];
     }
-    leg_point_foot_m(memo, dof, side, t);
-    double an[3], hn[3], tn[3];
-    leg_points_m(memo, dof, side, an, hn, tn);
+    /* The foot points come with the ankle solution (a separate leg_points_m cost 2% of a frame). */
+    skel_foot pts;
+    leg_point_foot_pts_m(memo, dof, side, t, &pts);
+    const double *hn = pts.heel;
     double fl = sqrt(fw[0] * fw[0] + fw[2] * fw[2]);
     if (fl < 1e-9)
         return 0.0;
     /* Sideways axis of the foot, horizontal. */
     return ((hn[0] - a[0]) * fw[2] - (hn[2] - a[2]) * fw[0]) / fl;
+}
+
+/* plant_try for the swivel phi, from the leg in dof solved by plant_try for phi - h: that leg
+ * turned rigidly by h about the hip-target line is what the two-bone IK gives for the turned
+ * pole, so only the ankle is solved again (the frames moved by 1e-8 at most, the BVH's last
+ * digit, against full re-solves, and no metric changed; a re-solve costs 14k instructions).
+ * used gets the pole, as plant_try's. */
+static double plant_try_turned(const ctl *c, skel_memo *memo, double dof[SKEL_NDOF], int side,
+                               const double target[3], double h, double phi, double used[3])
+{
+    const double *a = c->lock_ankle[side], *t = c->lock_toe[side];
+    double fw[3] = {t[0] - a[0], 0.0, t[2] - a[2]};
+    int femur = side == SKEL_LEFT ? SKEL_J_FEMUR_L : SKEL_J_FEMUR_R;
+    skel_pose p;
+    skel_memo_fk_chain(memo, dof, femur, &p);
+    double u[3] = {target[0] - p.pos[femur][0], target[1] - p.pos[femur][1],
+                   target[2] - p.pos[femur][2]};
+    double n = sqrt(u[0] * u[0] + u[1] * u[1] + u[2] * u[2]);
+    if (n > 1e-9) {
+        for (int k = 0; k < 3; k++)
+            u[k] /= n;
+        leg_swivel_m(memo, dof, side, u, h);
+        rotate_about(fw, u, phi, used);
+    } else {
+        memcpy(used, fw, 3 * sizeof used[0]);
+    }
+    skel_foot pts;
+    leg_point_foot_pts_m(memo, dof, side, t, &pts);
+    double fl = sqrt(fw[0] * fw[0] + fw[2] * fw[2]);
+    if (fl < 1e-9)
+        return 0.0;
+    return ((pts.heel[0] - a[0]) * fw[2] - (pts.heel[2] - a[2]) * fw[0]) / fl;
 }
 
 /* The planted foot: ankle on target, toe on its lock point, and the heel kept under the
@@ -922,7 +964,10 @@ static void plant_foot(ctl *c, skel_memo *memo, double dof[SKEL_NDOF], int side,
     c->plant_ankle_ok[side] = 1;
     if (fabs(e0) < 5e-4)
         return;
-    double e1 = plant_try(c, memo, in, d1, side, target, phi0 + h, p1);
+    /* Both further tries turn try 0's solved leg (plant_try_turned): 138 -> 122k instructions
+     * per frame with the heel from the ankle solve. */
+    memcpy(d1, dof, sizeof d1);
+    double e1 = plant_try_turned(c, memo, d1, side, target, h, phi0 + h, p1);
     /* A damped secant step: where the heel hardly answers the swivel (late in the stance the
      * miss's slope passes through zero), the plain secant step blew up and swung the knee out
      * by a radian and back within five frames to chase a millimetre. */
@@ -933,7 +978,8 @@ static void plant_foot(ctl *c, skel_memo *memo, double dof[SKEL_NDOF], int side,
      * turning stance; above 0.45 the knee's jolts exceed the clips' largest. */
     phi = fmax(phi0 - 0.45, fmin(phi0 + 0.45, phi));
     phi = fmax(-1.2, fmin(1.2, phi));
-    double e2 = plant_try(c, memo, in, d1, side, target, phi, p1), e = e0;
+    memcpy(d1, dof, sizeof d1);
+    double e2 = plant_try_turned(c, memo, d1, side, target, phi - phi0, phi, p1), e = e0;
     if (fabs(e2) < fabs(e0)) {
         memcpy(dof, d1, sizeof d1);
         c->swivel[side] = phi;
@@ -1074,8 +1120,9 @@ static void synthesize(ctl *c, double dt, ctl_frame *out)
         memcpy(f, c->sh->start_feat, sizeof f);
     } else {
         interp_feat(c, u, f);
+        double e = exp(-c->m.t / ctl_blend_tau);
         for (int d = 0; d < FEAT_DIM; d++)
-            f[d] += inert(c->blend[d], c->blend_v[d], c->m.t, ctl_blend_tau, NULL);
+            f[d] += inert_e(c->blend[d], c->blend_v[d], c->m.t, ctl_blend_tau, e, NULL);
     }
     feat_frame_to_dof(f, com[0], com[2], c->h.yaw, dof);
     dof[SKEL_ROOT_Y] = com[1];
@@ -1266,8 +1313,9 @@ static st_status step_gpdm_only(ctl *c, double dt, ctl_frame *out)
     heading_step(&c->h);
     double f[FEAT_DIM];
     interp_feat(c, u, f);
+    double e = exp(-c->m.t / ctl_blend_tau);
     for (int d = 0; d < FEAT_DIM; d++)
-        f[d] += inert(c->blend[d], c->blend_v[d], c->m.t, ctl_blend_tau, NULL);
+        f[d] += inert_e(c->blend[d], c->blend_v[d], c->m.t, ctl_blend_tau, e, NULL);
     double yaw = c->h.yaw;
     c->gx += dt * (f[FEAT_VEL_FWD] * sin(yaw) + f[FEAT_VEL_LAT] * cos(yaw));
     c->gz += dt * (f[FEAT_VEL_FWD] * cos(yaw) - f[FEAT_VEL_LAT] * sin(yaw));
