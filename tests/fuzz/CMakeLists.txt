@@ -27,6 +27,7 @@ target_link_libraries(fuzz_proto PRIVATE PkgConfig::JANSSON)
 
 # What a client decodes: binary frames and hello's skeleton (then FK from it).
 stride_fuzz_target(fuzz_client fuzz_client.c ${PROJECT_SOURCE_DIR}/protocol/proto_frame.c
+                   ${PROJECT_SOURCE_DIR}/protocol/proto_num.c
                    ${PROJECT_SOURCE_DIR}/protocol/proto_skeleton.c
                    ${PROJECT_SOURCE_DIR}/core/status.c)
 target_link_libraries(fuzz_client PRIVATE PkgConfig::JANSSON)
