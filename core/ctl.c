@@ -55,6 +55,16 @@ static const double ctl_push_T = 0.2;         /* s: an ankle push's duration (ke
 static const double ctl_push_max = 30.0;      /* rad/s^2: its largest peak */
 static const double ctl_early_vertical = 0.3; /* of the step: earlier passes vault (keep_viable) */
 static const double ctl_behind_foothold = 0.12; /* m: where a braked COM ends (keep_short) */
+/* Turns (upper_body_step): the upper body's world yaw follows the root critically damped at
+ * ctl_ub_omega, leading it toward the user's heading by up to ctl_ub_lead and kept within
+ * ctl_ub_range of it (spine_twist is +-25 degrees); the swing foot's yaw follows at
+ * ctl_sw_omega, at most ctl_sw_range behind. Measured on the four turn walks (M7 samples above
+ * the p99 limit, summed): 10 / 22 / 22 / 45 / 30 best of 6-16, 22-24, 0-22, 8-45, 15-30. */
+static const double ctl_ub_omega = 10.0; /* rad/s */
+static const double ctl_ub_lead = 22.0 * CTL_PI / 180.0;
+static const double ctl_ub_range = 22.0 * CTL_PI / 180.0;
+static const double ctl_sw_omega = 45.0; /* rad/s */
+static const double ctl_sw_range = 30.0 * CTL_PI / 180.0;
 
 enum { CTL_NGAIT = 4 };
 
@@ -113,11 +123,13 @@ struct ctl {
     double land_ankle_dofs[2];
     double swing_start[3]; /* ipm-only: where the swing foot lifted off */
     uint64_t frames;
-    int gait;            /* index into sh->gait_* */
-    uint64_t governed;   /* switches at which govern_speed acted */
-    uint64_t recoveries; /* times recover_if_lost reset the pendulum */
-    uint64_t pushed;     /* switches at which keep_viable pushed */
-    uint64_t turn_step;  /* 1 + the step in which the last turn episode began (0: none) */
+    int gait;               /* index into sh->gait_* */
+    uint64_t governed;      /* switches at which govern_speed acted */
+    uint64_t recoveries;    /* times recover_if_lost reset the pendulum */
+    uint64_t pushed;        /* switches at which keep_viable pushed */
+    uint64_t turn_step;     /* 1 + the step in which the last turn episode began (0: none) */
+    double ub_yaw, ub_rate; /* upper body's world yaw (rad) and rate (rad/s), upper_body_step */
+    double sw_yaw, sw_rate; /* the swing foot's */
     double time;
     /* gpdm-only root */
     double gx, gz;
@@ -334,6 +346,7 @@ void ctl_reset(ctl *c)
     c->desired = 0.0;
     c->gx = c->gz = 0.0;
     heading_init(&c->h, &c->hp, 0.0);
+    c->ub_yaw = c->ub_rate = c->sw_yaw = c->sw_rate = 0.0;
     int stance = c->model ? c->sh->start_stance : SKEL_LEFT;
     c->next_pending = 0;
     if (c->model) {
@@ -851,14 +864,30 @@ static void step_prepare(ctl *c)
 /* A knee direction between the pose's own (w = 0) and the locked foot's forward direction
  * (w = 1): blending it at landing and lift-off keeps the knee from flipping in one frame. */
 static void blend_pole(skel_memo *memo, const double dof[SKEL_NDOF], int side, const double fw[3],
-                       double w, double pole[3])
+                       double w, int arc, double pole[3])
 {
     double nat[3];
     leg_knee_dir_m(memo, dof, side, nat);
     double nn = sqrt(nat[0] * nat[0] + nat[1] * nat[1] + nat[2] * nat[2]);
     double nf = sqrt(fw[0] * fw[0] + fw[1] * fw[1] + fw[2] * fw[2]);
+    double a[3], b[3];
+    for (int k = 0; k < 3; k++) {
+        a[k] = nn > 1e-9 ? nat[k] / nn : 0.0;
+        b[k] = nf > 1e-9 ? fw[k] / nf : 0.0;
+    }
+    /* Along the arc, not the chord: after a turning stance the planted knee points up to 150
+     * degrees off the swing's (the swivel), and the chord's direction swung round 40 degrees a
+     * frame as w passed 0.5 (the swing knee at 158 m/s^2 in turn_180). */
+    double ca = a[0] * b[0] + a[1] * b[1] + a[2] * b[2];
+    if (arc && nn > 1e-9 && nf > 1e-9 && fabs(ca) < 0.9999 && w > 0.0 && w < 1.0) {
+        double om = acos(ca), so = sin(om);
+        double wa = sin((1.0 - w) * om) / so, wb = sin(w * om) / so;
+        for (int k = 0; k < 3; k++)
+            pole[k] = wa * a[k] + wb * b[k];
+        return;
+    }
     for (int k = 0; k < 3; k++)
-        pole[k] = (1.0 - w) * (nn > 1e-9 ? nat[k] / nn : 0.0) + w * (nf > 1e-9 ? fw[k] / nf : 0.0);
+        pole[k] = (1.0 - w) * a[k] + w * b[k];
 }
 
 /* Rotates v about the unit axis u by angle a (Rodrigues). */
@@ -1104,6 +1133,33 @@ static void world_foot_angles(skel_memo *memo, const double dof[SKEL_NDOF], int 
     out[1] = d[ankle_dof(side) + 1];
 }
 
+/* One frame of a yaw following the root critically damped at omega toward root + off, kept
+ * within range of the root; dy is the root's turn this frame. */
+static void follow_yaw(double *yaw, double *rate, double root, double off, double dy, double omega,
+                       double range, int carry, double dt)
+{
+    double e = *yaw - (root + off), E = exp(-omega * dt), a = *rate + omega * e;
+    double y = root + off + (e + a * dt) * E, v = (*rate - omega * a * dt) * E;
+    double lim = fmin(fmax(y, root - range), root + range);
+    if (lim != y)
+        v = carry ? v + (lim - y) / dt : dy / dt;
+    *yaw = lim;
+    *rate = v;
+}
+
+/* The root turns by the paper's rule (core/heading), up to 30 degrees in a frame; the parts of
+ * the body that need not turn with it do not snap with it. The upper body (spine_twist) turns
+ * toward the user's heading ahead of the root, as the head and trunk lead a person's turn, and
+ * behind its jumps; the swing foot's target lags them briefly (synthesize). M7 on the turn
+ * walks: see docs/controller.md, "Jitter (M7)". */
+static void upper_body_step(ctl *c, double dy, double dt)
+{
+    double y = c->h.yaw, off = heading_wrap(c->desired - y);
+    off = fmin(fmax(off, -ctl_ub_lead), ctl_ub_lead);
+    follow_yaw(&c->ub_yaw, &c->ub_rate, y, off, dy, ctl_ub_omega, ctl_ub_range, 1, dt);
+    follow_yaw(&c->sw_yaw, &c->sw_rate, y, 0.0, dy, ctl_sw_omega, ctl_sw_range, 0, dt);
+}
+
 /* Composes the constrained pose of the current frame into out->dof. */
 static void synthesize(ctl *c, double dt, ctl_frame *out)
 {
@@ -1126,6 +1182,11 @@ static void synthesize(ctl *c, double dt, ctl_frame *out)
     }
     feat_frame_to_dof(f, com[0], com[2], c->h.yaw, dof);
     dof[SKEL_ROOT_Y] = com[1];
+    if (c->cfg.mode == CTL_MODE_FULL) {
+        int tw = skel_joint(SKEL_J_SPINE)->first_dof + 1; /* spine_twist */
+        const skel_dof_desc *sd = skel_dof(tw);
+        dof[tw] = fmin(fmax(dof[tw] + c->ub_yaw - c->h.yaw, sd->lo), sd->hi);
+    }
     /* Stance foot: planted flat on its lock (a heel-off was tried and made drift and
      * floating much worse; see docs/controller.md). */
     lower_root_to_reach(c, &memo, dof, stance, dt);
@@ -1137,9 +1198,20 @@ static void synthesize(ctl *c, double dt, ctl_frame *out)
     /* Swing foot. */
     double a_nat[3], toe_nat[3], target[3];
     leg_foot_m(&memo, dof, sw, a_nat, toe_nat);
+    int land = c->step.land > 0 ? c->step.land : 1;
+    if (c->cfg.mode == CTL_MODE_FULL && !c->landed) {
+        /* The generated swing turns with the root about it: held back by the swing foot's lag,
+         * gone by the landing, where the correction has put the foot on its footstep. */
+        double d = (c->sw_yaw - c->h.yaw) * (1.0 - smooth01(u / land)), cd = cos(d), sd = sin(d);
+        double *pt[2] = {a_nat, toe_nat};
+        for (int q = 0; q < 2; q++) {
+            double rx = pt[q][0] - dof[SKEL_ROOT_X], rz = pt[q][2] - dof[SKEL_ROOT_Z];
+            pt[q][0] = dof[SKEL_ROOT_X] + cd * rx + sd * rz;
+            pt[q][2] = dof[SKEL_ROOT_Z] - sd * rx + cd * rz;
+        }
+    }
     double foot_vec[3] = {toe_nat[0] - a_nat[0], toe_nat[1] - a_nat[1], toe_nat[2] - a_nat[2]};
     double ah = skel_ankle_height(), margin = 0.0;
-    int land = c->step.land > 0 ? c->step.land : 1;
     /* The data's foot orientation is a flat-ground one: on a step up or down the foot keeps its
      * joint angles (turned as on the flat, it swung its toe into the treads' clearance). */
     double to_y = c->landed ? c->lock_ankle[sw][1] - ah : c->m.next[1];
@@ -1201,7 +1273,7 @@ static void synthesize(ctl *c, double dt, ctl_frame *out)
         target[1] = (1.0 - w) * c->land_y0 + w * c->lock_ankle[sw][1];
         double fw[3] = {c->lock_toe[sw][0] - c->lock_ankle[sw][0], 0.0,
                         c->lock_toe[sw][2] - c->lock_ankle[sw][2]};
-        blend_pole(&memo, dof, sw, fw, w, pole_sw);
+        blend_pole(&memo, dof, sw, fw, w, c->cfg.mode == CTL_MODE_FULL, pole_sw);
         leg_reach_m(&memo, dof, sw, target, pole_sw, ctl_leg_buffer);
         double natural[2] = {dof[ankle_dof(sw)], dof[ankle_dof(sw) + 1]};
         if (world)
@@ -1211,7 +1283,7 @@ static void synthesize(ctl *c, double dt, ctl_frame *out)
             dof[ankle_dof(sw) + k] = (1.0 - w) * natural[k] + w * dof[ankle_dof(sw) + k];
         out->contact[sw] = w >= 1.0; /* planted once it has settled flat */
     } else {
-        blend_pole(&memo, dof, sw, c->plant_pole[sw], wl, pole_sw);
+        blend_pole(&memo, dof, sw, c->plant_pole[sw], wl, c->cfg.mode == CTL_MODE_FULL, pole_sw);
         double reach_to[3];
         memcpy(reach_to, target, sizeof reach_to);
         soften_reach(&memo, dof, sw, reach_to);
@@ -1270,7 +1342,7 @@ static void synthesize(ctl *c, double dt, ctl_frame *out)
             double lifted[3] = {an[0], an[1] + pen, an[2]},
                    dk[2] = {dof[ankle_dof(sw)], dof[ankle_dof(sw) + 1]};
             double pl[3];
-            blend_pole(&memo, dof, sw, c->plant_pole[sw], 0.0, pl);
+            blend_pole(&memo, dof, sw, c->plant_pole[sw], 0.0, c->cfg.mode == CTL_MODE_FULL, pl);
             leg_reach_m(&memo, dof, sw, lifted, pl, ctl_leg_buffer);
             dof[ankle_dof(sw)] = dk[0];
             dof[ankle_dof(sw) + 1] = dk[1];
@@ -1352,7 +1424,9 @@ st_status ctl_step(ctl *c, ctl_frame *out)
         s = step_gpdm_only(c, dt, out);
     } else {
         steer(c, dt);
-        heading_step(&c->h);
+        double dy = heading_step(&c->h);
+        if (c->cfg.mode == CTL_MODE_FULL)
+            upper_body_step(c, dy, dt);
         double left = dt;
         for (int guard = 0; left > 1e-12 && guard < 8; guard++) {
             ipm_events ev;

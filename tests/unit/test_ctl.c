@@ -282,6 +282,40 @@ static void test_reversal(void)
     ctl_destroy(c);
 }
 
+/* The upper body does not snap with the root: in a reversal the rule turns the root 30 degrees
+ * in its first frame, while the chest (root yaw plus spine twist) turns less than half of
+ * that in any frame; the root yaw is the rule's (f.heading) and the twist stays in range. */
+static void test_upper_body_lag(void)
+{
+    ctl_frame f;
+    ctl *c = walking(&f);
+    if (!c)
+        return;
+    int tw = skel_dof_index("spine_twist");
+    const skel_dof_desc *sd = skel_dof(tw);
+    ctl_set_heading(c, f.heading + PI);
+    double prev_root = f.dof[SKEL_ROOT_YAW], prev_chest = prev_root + f.dof[tw];
+    double root_step = 0.0, chest_step = 0.0;
+    int root_is_rule = 1, in_range = 1;
+    for (int i = 0; i < 36 * 8; i++) {
+        ctl_step(c, &f);
+        double root = f.dof[SKEL_ROOT_YAW], chest = root + f.dof[tw];
+        root_is_rule &= root == f.heading;
+        in_range &= f.dof[tw] >= sd->lo && f.dof[tw] <= sd->hi;
+        root_step = fmax(root_step, fabs(root - prev_root));
+        chest_step = fmax(chest_step, fabs(chest - prev_chest));
+        prev_root = root;
+        prev_chest = chest;
+    }
+    printf("  upper body: root at most %.1f degrees a frame, chest %.1f\n", root_step * 180.0 / PI,
+           chest_step * 180.0 / PI);
+    CHECK(root_is_rule);
+    CHECK(in_range);
+    CHECK(root_step > PI / 6.0 - 1e-6);
+    CHECK(chest_step < 0.5 * root_step); /* 14.2 against 30 on the test model */
+    ctl_destroy(c);
+}
+
 /* Six steps up, a landing, six steps down (data/scripts/stairs.json): in full and ipm-only
  * mode the walk climbs to the landing and back to the floor one tread per step, without the
  * recovery the pendulum needs when a step stalls or vaults (the ankle push keeps it viable). */
@@ -405,6 +439,7 @@ int main(void)
     RUN(test_deterministic);
     RUN(test_turn);
     RUN(test_reversal);
+    RUN(test_upper_body_lag);
     RUN(test_stairs_walk);
     RUN(test_stairs_phases);
     gpdm_model_free(model);
