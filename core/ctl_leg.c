@@ -167,13 +167,12 @@ static void euler_axis_world(skel_memo *m, const double dof[SKEL_NDOF], int j, i
     int pos = 0;
     while (pos < 3 && rot3_axis_of(jd->order[pos]) != axis)
         pos++;
+    double ang[3];
+    skel_joint_angles(j, dof, ang);
     for (int i = pos - 1; i >= 0; i--) {
         int a = rot3_axis_of(jd->order[i]);
-        double ang = jd->fixed[a], c, s, E[9];
-        for (int d = 0; d < jd->ndof; d++)
-            if (skel_dof(jd->first_dof + d)->axis == a)
-                ang = dof[jd->first_dof + d];
-        skel_memo_cos_sin(m, j, a, ang, &c, &s);
+        double c, s, E[9];
+        skel_memo_cos_sin(m, j, a, ang[a], &c, &s);
         rot3_axis_cs(a, c, s, E);
         rot3_apply(E, v, v);
     }
